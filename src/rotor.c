@@ -160,6 +160,27 @@ enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *
 	return RS_OK;
 }
 
+enum rs_status rotor_at_rpm(const struct rotor *r, const struct atmosphere *atm,
+			    double v_bus, double rpm, double v_axial,
+			    struct rotor_op *out, struct rs_error *err)
+{
+	if (!(rpm > 0) || !isfinite(rpm) || !(v_bus > 0))
+		return rs_error_set(err, RS_EINVAL, NULL, 0, 0,
+				    "rotor: rpm %g or bus voltage %g V out of range", rpm, v_bus);
+	double omega = rpm / RPM_PER_RAD_S;
+	double t = throttle_for_speed(r, atm, v_bus, omega, v_axial);
+	if (t > 1.0) {
+		struct rotor_op full;
+		if (rotor_at_throttle(r, atm, v_bus, 1.0, v_axial, &full, err) != RS_OK)
+			return RS_ESOLVE;
+		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
+				    "%.0f rpm needs more than full throttle: %.0f rpm at full throttle on %.2f V",
+				    rpm, full.rpm, v_bus);
+	}
+	fill_op(r, atm, v_bus, t, omega, v_axial, out);
+	return RS_OK;
+}
+
 /* Fixed point on the bus voltage: V = V_oc - R (N I_rotor(V) + P_av / V).
  * Contracts with factor ~ R I / V (the relative sag), a few per cent. */
 #define BUS_ITER_MAX 200

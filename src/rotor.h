@@ -51,6 +51,13 @@ enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere 
 				 double v_bus, double throttle, double v_axial,
 				 struct rotor_op *out, struct rs_error *err);
 
+/* The rotor held at rpm (> 0) on bus voltage v_bus: the throttle that
+ * holds that speed against the propeller's torque. RS_ERANGE (with the
+ * full-throttle rpm in the message) when it needs more than full throttle. */
+enum rs_status rotor_at_rpm(const struct rotor *r, const struct atmosphere *atm,
+			    double v_bus, double rpm, double v_axial,
+			    struct rotor_op *out, struct rs_error *err);
+
 /* The throttle that gives thrust_N on bus voltage v_bus: RS_ERANGE (with the
  * full-throttle thrust in the message) when it cannot. */
 enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *atm,
