@@ -16,6 +16,7 @@
 
 #include "alloc.h"
 #include "battery.h"
+#include "drive.h"
 #include "motor.h"
 
 #define CTRL_TILT_LIMIT_RAD (35.0 * M_PI / 180.0) /* upper limit on the commanded tilt */
@@ -126,10 +127,11 @@ static double quat_yaw(const double q[4])
 
 static double motor_r(const struct dyn_model *m)
 {
-	return m->motor->rm_ohm + m->r_esc_ohm;
+	return motor_r_ohm(m->motor) + m->esc.r_ohm;
 }
 
-/* Source voltage t V_bus that holds omega at inflow v, and the current. */
+/* Source voltage V_m + I R_esc that holds omega at inflow v (t V_bus at
+ * full throttle, where the freewheel diodes do not conduct), and the current. */
 static double rotor_v_src(const struct dyn_model *m, double omega, double v, double *current_a)
 {
 	struct proptab_out po;
@@ -190,11 +192,17 @@ double ctrl_rotor_tau(const struct dyn_model *m, double omega)
 double ctrl_throttle_ff(const struct ctrl *c, double omega, double v_axial, double v_bus,
 			double *power_w)
 {
-	double I;
-	double v_src = rotor_v_src(c->m, omega, v_axial, &I);
+	struct proptab_out po;
+	struct drive_op d;
 	if (power_w)
-		*power_w = v_src * I;
-	return v_bus > 0 ? v_src / v_bus : 1.0;
+		*power_w = 0;
+	if (!(v_bus > 0))
+		return 1.0;
+	proptab_eval(c->m->tab, omega, v_axial, &po);
+	drive_at_torque(c->m->motor, &c->m->esc, v_bus, omega, po.torque_Nm, &d);
+	if (power_w)
+		*power_w = d.bus_power_w;
+	return d.duty;
 }
 
 double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axial)
@@ -238,8 +246,10 @@ static double hover_bus_voltage(const struct dyn_model *m, const double *omega)
 	for (int i = 0; i < m->veh->n; i++) {
 		if (m->failed[i])
 			continue;
-		double I, vs = rotor_v_src(m, omega[i], 0, &I);
-		P += vs * I;
+		struct proptab_out po;
+		proptab_eval(m->tab, omega[i], 0, &po);
+		P += drive_power(m->motor, &m->esc, battery_pack_ocv(m->pack, DESIGN_SOC_NOMINAL), omega[i],
+				 po.torque_Nm, NULL, NULL, NULL);
 	}
 	return bus_voltage(battery_pack_ocv(m->pack, DESIGN_SOC_NOMINAL), m->pack->r_ohm, P);
 }
@@ -708,7 +718,7 @@ void ctrl_step(struct ctrl *c, const double *x, const struct ctrl_setpoint *sp, 
 			om_c[i] = lo;
 		}
 		double pw;
-		ctrl_throttle_ff(c, om_c[i], vax[i], 1, &pw);
+		ctrl_throttle_ff(c, om_c[i], vax[i], c->v_bus_est > 0 ? c->v_bus_est : v_oc, &pw);
 		P += pw;
 	}
 	double v_bus = c->v_bus_meas > 0 ? c->v_bus_meas : bus_voltage(v_oc, m->pack->r_ohm, P);

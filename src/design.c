@@ -142,7 +142,7 @@ void design_finish(struct design_build *b)
 	if (isfinite(d->motor->max_current_a))
 		limit = fmin(limit, d->motor->max_current_a);
 	b->tv = (struct trim_vehicle){
-		.v = &b->veh, .tab = b->tab, .motor = d->motor, .r_series_ohm = b->esc.r_ohm,
+		.v = &b->veh, .tab = b->tab, .motor = d->motor, .esc = b->esc,
 		.current_limit_a = limit, .pack_r_ohm = b->pack.r_ohm, .v_oc = b->v_nom,
 		.avionics_w = d->avionics_w, .rho = b->atm.rho_kg_per_m3, .g = b->atm.g_mps2,
 		.cda_front_m2 = b->cda_front_m2, .cda_top_m2 = b->cda_top_m2};

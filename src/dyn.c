@@ -121,7 +121,7 @@ void dyn_model_init(const struct design_build *b, struct dyn_model *m)
 	m->veh = &b->veh;
 	m->tab = b->tab;
 	m->motor = b->d.motor;
-	m->r_esc_ohm = b->esc.r_ohm;
+	m->esc = b->esc;
 	m->current_limit_a = isfinite(b->tv.current_limit_a) ? b->tv.current_limit_a : (double)INFINITY;
 	m->pack = &b->pack;
 	m->avionics_w = b->d.avionics_w;
@@ -135,10 +135,10 @@ void dyn_model_init(const struct design_build *b, struct dyn_model *m)
 	m->gravity = m->aero = m->rotors = m->gyroscopic = true;
 }
 
-double dyn_bus_solve(double v_oc, double r_pack, double r_motor, double avionics_w, int n,
+double dyn_bus_solve(double v_oc, double r_pack, double r_motor, double avionics_w, double g, int n,
 		     const double *t, const double *e, double *i_motor)
 {
-	/* h(V) = V^2 - V_oc V + R_p (V sum t_i I_i(V) + P_av), I_i = max(0, (t_i V - e_i)/R):
+	/* h(V) = V^2 - V_oc V + R_p (V sum t_i I_i(V) + g V^2 + P_av), I_i = max(0, (t_i V - e_i)/R):
 	 * a quadratic on each interval between the thresholds c_i = e_i / t_i
 	 * where a rotor's current starts; the largest root, found by scanning
 	 * the intervals from the top, is the exact bus voltage. */
@@ -165,7 +165,7 @@ double dyn_bus_solve(double v_oc, double r_pack, double r_motor, double avionics
 		/* active: order[0 .. top-1]; interval (lo, hi] */
 		double lo = top > 0 ? c[order[top - 1]] : 0.0;
 		double hi = top < k ? c[order[top]] : (double)INFINITY;
-		double A = 1 + r_pack * a, B = v_oc + r_pack * b, C = r_pack * avionics_w;
+		double A = 1 + r_pack * (a + g), B = v_oc + r_pack * b, C = r_pack * avionics_w;
 		double disc = B * B - 4 * A * C;
 		if (top == k)
 			vertex = B / (2 * A);
@@ -211,18 +211,21 @@ void dyn_rhs(const struct dyn_model *m, const double *x, const double *throttle,
 	double T[FRAME_MAX_ROTORS] = {0}, Qp[FRAME_MAX_ROTORS] = {0}, Qm[FRAME_MAX_ROTORS] = {0};
 	double Im[FRAME_MAX_ROTORS] = {0}, tt[FRAME_MAX_ROTORS] = {0}, e[FRAME_MAX_ROTORS] = {0};
 	double vax[FRAME_MAX_ROTORS] = {0};
-	double kv = mot->kv_rad_per_s_per_V, Rm = mot->rm_ohm + m->r_esc_ohm;
+	double kv = mot->kv_rad_per_s_per_V, Rm = motor_r_ohm(mot) + m->esc.r_ohm;
 	double soc = 1.0 - x[DYN_R + n] / (3600.0 * m->pack->capacity_Ah);
-	double v_oc = battery_pack_ocv(m->pack, soc), v_bus = v_oc, i_bus;
+	double v_oc = battery_pack_ocv(m->pack, soc), v_bus = v_oc, i_bus, ripple = 0;
 	if (m->rotors) {
 		/* ESC and motor on the sagging bus (exact piecewise solve) */
 		for (int i = 0; i < n; i++) {
 			double u = m->esc_tau_s > 0 ? x[DYN_E(n) + i] : throttle[i];
 			tt[i] = m->failed[i] ? 0.0 : u < 0 ? 0.0 : u > 1 ? 1.0 : u;
-			e[i] = x[DYN_R + i] / kv;
+			/* the freewheel diodes (esc.h) act as an extra (1 - t) V_f of back-EMF */
+			e[i] = x[DYN_R + i] / kv + (tt[i] > 0 ? (1.0 - tt[i]) * m->esc.diode_v : 0.0);
+			ripple += tt[i] * (1.0 - tt[i]) * tt[i] * (1.0 - tt[i]);
 		}
-		v_bus = dyn_bus_solve(v_oc, m->pack->r_ohm, Rm, m->avionics_w, n, tt, e, Im);
-		i_bus = m->avionics_w / v_bus;
+		v_bus = dyn_bus_solve(v_oc, m->pack->r_ohm, Rm, m->avionics_w, m->esc.pwm_g_s * ripple, n, tt,
+				      e, Im);
+		i_bus = m->avionics_w / v_bus + m->esc.pwm_g_s * ripple * v_bus;
 		for (int i = 0; i < n; i++) {
 			double Om = x[DYN_R + i];
 			if (m->failed[i]) {

@@ -37,6 +37,7 @@
 
 #include "battery.h"
 #include "design.h"
+#include "esc.h"
 #include "frame.h"
 #include "motor.h"
 #include "proptab.h"
@@ -57,7 +58,7 @@ struct dyn_model {
 	const struct vehicle *veh;     /* geometry, mass, inertia (about the CG) */
 	const struct proptab *tab;     /* rotor loads */
 	const struct motor *motor;
-	double r_esc_ohm;
+	struct esc esc;                /* each rotor's ESC (drive.h) */
 	const struct pack *pack;       /* V_oc(SOC), resistance, capacity */
 	double avionics_w;
 	double rho, g;
@@ -114,11 +115,13 @@ void dyn_state_from_trim(const struct dyn_model *m, const double *omega, double 
 double dyn_rotor_inertia(double prop_mass_kg, double prop_diameter_m, double motor_mass_kg);
 
 /* The bus in closed form: V_bus = V_oc - R_p I_bus, I_bus = sum t_i I_i +
- * P_av / V_bus, I_i = max(0, (t_i V_bus - e_i) / r_motor) with e_i = Omega_i / Kv
- * (the ESC does not brake). The clamp makes it piecewise quadratic; solved
- * exactly (largest root over the intervals between the rotors' cut-in
- * voltages). Returns V_bus and fills i_motor[n]. */
-double dyn_bus_solve(double v_oc, double r_pack, double r_motor, double avionics_w, int n,
+ * g V_bus + P_av / V_bus, I_i = max(0, (t_i V_bus - e_i) / r_motor) with e_i
+ * the back-EMF Omega_i / Kv plus the freewheel drop (1 - t_i) V_f (the ESC
+ * does not brake), g the PWM ripple conductance times sum (t_i (1 - t_i))^2
+ * (esc.h). The clamp makes it piecewise quadratic; solved exactly (largest
+ * root over the intervals between the rotors' cut-in voltages). Returns
+ * V_bus and fills i_motor[n]. */
+double dyn_bus_solve(double v_oc, double r_pack, double r_motor, double avionics_w, double g, int n,
 		     const double *t, const double *e, double *i_motor);
 
 #endif

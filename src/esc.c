@@ -1,5 +1,5 @@
-/* esc.c: average-model ESC (V_m = d V_bus - I R_esc, I_bus = d I) and the
- * sizing rules stated in esc.h (sources in doc/components.md). */
+/* esc.c: average-model ESC (esc.h) and the sizing rules stated there
+ * (sources in doc/components.md). */
 #include "esc.h"
 
 #include <math.h>
@@ -10,23 +10,30 @@ static const double ratings_a[] = {10, 15, 20, 25, 30, 35, 40, 45, 50, 60,
 
 double esc_motor_voltage(const struct esc *e, double throttle, double v_bus, double current_a)
 {
-	return throttle * v_bus - current_a * e->r_ohm;
+	if (!(current_a > 0)) /* no freewheel current, no diode drop */
+		return throttle * v_bus - current_a * e->r_ohm;
+	return throttle * (v_bus + e->diode_v) - e->diode_v - current_a * e->r_ohm;
 }
 
-double esc_bus_current(double throttle, double motor_current_a)
+double esc_bus_current(const struct esc *e, double throttle, double v_bus, double motor_current_a)
 {
-	return throttle * motor_current_a;
+	double r = throttle * (1.0 - throttle);
+	return throttle * motor_current_a + e->pwm_g_s * v_bus * r * r;
 }
 
 double esc_throttle(const struct esc *e, double v_bus, double v_m, double current_a)
 {
-	return (v_m + current_a * e->r_ohm) / v_bus;
+	if (!(current_a > 0))
+		return (v_m + current_a * e->r_ohm) / v_bus;
+	return (v_m + current_a * e->r_ohm + e->diode_v) / (v_bus + e->diode_v);
 }
 
 void esc_of_rating(double rating_a, struct esc *out)
 {
 	out->max_current_a = rating_a;
 	out->r_ohm = ESC_DROP_AT_RATING_V / rating_a;
+	out->diode_v = ESC_DIODE_V;
+	out->pwm_g_s = ESC_PWM_G_S;
 	out->mass_kg = ESC_MASS_COEF_G * pow(rating_a, ESC_MASS_EXPONENT) * 1e-3;
 }
 

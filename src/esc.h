@@ -1,7 +1,11 @@
 /* esc.h: electronic speed controller (DESIGN.md section 4).
  *
- *   V_m = throttle V_bus - I R_esc,   I_bus = throttle I   (lossless switching
- *   apart from R_esc: the average-model PWM bridge)
+ * Average model of the PWM bridge at duty d (the "throttle" of the rest of
+ * the code), with the losses measured on the KDE test stands (drive.h has
+ * the equations and doc/components.md the fit):
+ *   V_m = d (V_bus + V_f) - V_f - I R_esc   freewheeling through the MOSFET
+ *                                           body diodes (drop V_f) in the off time
+ *   I_bus = d I + G V_bus (d (1 - d))^2     the PWM ripple losses
  *
  * An ESC is sized from the current it must carry (esc_size); its resistance
  * and mass follow the documented rules in esc.c.
@@ -12,13 +16,27 @@
 struct esc {
 	double max_current_a;          /* continuous rating */
 	double r_ohm;                  /* on-resistance plus leads, in series with the motor */
+	double diode_v;                /* freewheel drop V_f (0: ideal synchronous bridge) */
+	double pwm_g_s;                /* PWM ripple loss conductance G (0: none) */
 	double mass_kg;
 };
+
+/* Freewheel drop: a silicon MOSFET body diode at the currents of these
+ * drives conducts at 0.6-0.9 V; 0.7 V, not fitted. The KDE tables were taken
+ * with synchronous rectification off, as most multirotor ESCs ship. */
+#define ESC_DIODE_V 0.7
+/* PWM ripple losses: the ripple current of the switched winding,
+ * dI_pp = V_bus d (1 - d) / (L f_pwm), dissipates R dI_pp^2 / 12 in copper,
+ * MOSFETs and (as eddy currents of the ripple flux) in the core, so
+ * P = G V_bus^2 (d (1 - d))^2 with G = R_loss / (12 L^2 f^2). Inductances
+ * and PWM frequencies are not catalogued: G is one global value fitted on
+ * the KDE test-stand tables (rotorsizer validate stand). */
+#define ESC_PWM_G_S 0.2355
 
 /* Motor terminal voltage at throttle (0..1) on bus voltage v_bus carrying motor current I. */
 double esc_motor_voltage(const struct esc *e, double throttle, double v_bus, double current_a);
 /* Battery-side current drawn by one ESC. */
-double esc_bus_current(double throttle, double motor_current_a);
+double esc_bus_current(const struct esc *e, double throttle, double v_bus, double motor_current_a);
 /* Sizing rules (doc/components.md, "ESC"):
  *   rating  = the first of ESC_RATINGS_A >= ESC_MARGIN * need_a (above the
  *             largest, the need rounded up to a multiple of 50 A);

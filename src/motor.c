@@ -21,6 +21,11 @@
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
+double motor_r_ohm(const struct motor *m)
+{
+	return m->rm_ohm * (m->r_factor > 0 ? m->r_factor : 1.0);
+}
+
 double motor_i0_ref_omega(const struct motor *m)
 {
 	double v = isfinite(m->i0_voltage_v) && m->i0_voltage_v > 0 ? m->i0_voltage_v
@@ -64,7 +69,7 @@ void motor_at_speed(const struct motor *m, double v_src, double r_series_ohm,
 		    double omega_rad_per_s, struct motor_op *out)
 {
 	double current = (v_src - omega_rad_per_s / m->kv_rad_per_s_per_V) /
-			 (m->rm_ohm + r_series_ohm);
+			 (motor_r_ohm(m) + r_series_ohm);
 	fill_op(m, omega_rad_per_s, v_src - current * r_series_ohm, current, out);
 }
 
@@ -79,7 +84,7 @@ static double torque_residual(double omega, void *ctx)
 	const struct torque_ctx *c = ctx;
 	double kv = c->m->kv_rad_per_s_per_V;
 	double current = motor_i0(c->m, omega) + c->torque * kv;
-	return omega - kv * (c->volts - current * c->m->rm_ohm);
+	return omega - kv * (c->volts - current * motor_r_ohm(c->m));
 }
 
 enum rs_status motor_from_torque(const struct motor *m, double volts, double torque_Nm,
@@ -89,13 +94,13 @@ enum rs_status motor_from_torque(const struct motor *m, double volts, double tor
 	struct torque_ctx c = {m, volts, torque_Nm};
 	/* Bracket (x > 0): I0(0) = 0 gives f(0) = -omega_b <= 0 with
 	 * omega_b = Kv (V - Q Kv R_m), and f(omega_b) = Kv I0(omega_b) R_m >= 0. */
-	double wb = kv * (volts - torque_Nm * kv * m->rm_ohm);
+	double wb = kv * (volts - torque_Nm * kv * motor_r_ohm(m));
 	if (!(wb > 0) || !isfinite(wb))
 		return RS_ERANGE;
 	double omega = wb;
 	double f0 = torque_residual(0, &c), fb = torque_residual(wb, &c);
 	if (m->i0_exponent == 0) {
-		omega = wb - kv * m->i0_a * m->rm_ohm; /* constant I0: closed form */
+		omega = wb - kv * m->i0_a * motor_r_ohm(m); /* constant I0: closed form */
 	} else if (fb == 0) {
 		omega = wb;
 	} else if (root_brent(torque_residual, &c, 0, wb, f0, fb, 1e-12, 1e-13, 200, &omega) !=
@@ -112,7 +117,7 @@ enum rs_status motor_from_torque(const struct motor *m, double volts, double tor
 enum rs_status motor_from_current(const struct motor *m, double volts, double current_a,
 				  struct motor_op *out)
 {
-	double omega = m->kv_rad_per_s_per_V * (volts - current_a * m->rm_ohm);
+	double omega = m->kv_rad_per_s_per_V * (volts - current_a * motor_r_ohm(m));
 	if (!(omega > 0) || !isfinite(omega))
 		return RS_ERANGE;
 	fill_op(m, omega, volts, current_a, out);
@@ -158,6 +163,7 @@ static enum rs_status load_row(const struct csvdb *t, size_t i, const int *c, st
 				    cmax);
 	m->kv_rad_per_s_per_V = kv_rpm * 2.0 * M_PI / 60.0;
 	m->i0_exponent = MOTOR_I0_EXPONENT;
+	m->r_factor = MOTOR_R_FACTOR;
 	m->mass_kg = mass_g * 1e-3;
 	m->cells_min = (int)cmin;
 	m->cells_max = (int)cmax;

@@ -24,6 +24,9 @@ struct motor {
 	double i0_voltage_v;           /* NAN when the source does not say (see motor.c) */
 	double i0_exponent;            /* I0 ~ omega^x (motor_i0); motor_load sets
 					  MOTOR_I0_EXPONENT, 0 is the classical constant I0 */
+	double r_factor;               /* winding resistance in operation / rm_ohm
+					  (motor_r_ohm); motor_load sets MOTOR_R_FACTOR,
+					  0 means 1 (the catalogue value) */
 	double max_current_a;          /* NAN when unknown */
 	double max_power_w;            /* NAN when unknown */
 	double mass_kg;
@@ -54,6 +57,15 @@ struct motor_op {
  * rounded; 0 gives the classical constant-I0 model. */
 #define MOTOR_I0_EXPONENT 0.5
 #define MOTOR_I0_DEFAULT_VOLTAGE_V 10.0 /* the usual catalogue test voltage (KDE, Scorpion, AXI quote I0 at 10 V) */
+
+/* Winding resistance in operation (doc/components.md, "Motor and ESC
+ * losses"): the catalogue Rm times a global factor fitted on the KDE
+ * test-stand tables (rotorsizer validate stand). Its physical reading: the
+ * catalogue figure is one phase, and in six-step drive two phases conduct
+ * in series (x 2); the copper runs warm (x 1.2 for about 50 K over a 20 C
+ * catalogue measurement, copper +0.393 %/K). */
+#define MOTOR_R_FACTOR 2.46
+double motor_r_ohm(const struct motor *m);
 
 /* No-load current at shaft speed omega by m->i0_exponent (with x > 0,
  * omega <= 0 gives 0). */

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "drive.h"
 #include "root.h"
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
@@ -12,7 +13,7 @@
 struct speed_ctx {
 	const struct rotor *r;
 	const struct atmosphere *atm;
-	double v_src;   /* throttle * V_bus */
+	double v_bus, throttle;
 	double v_axial;
 	double target;  /* thrust target (thrust solve) */
 	enum rs_status st;
@@ -27,14 +28,20 @@ static double prop_torque(const struct speed_ctx *c, double omega, struct prop_p
 	return pp->torque_Nm;
 }
 
+/* Motor shaft torque (I - I0)/Kv at the throttle, at speed omega. */
+static double motor_torque(const struct rotor *r, double v_bus, double throttle, double omega)
+{
+	const struct motor *m = r->motor;
+	double i = drive_current(m, &r->esc, v_bus, throttle, omega);
+	return (i - motor_i0(m, omega)) / m->kv_rad_per_s_per_V;
+}
+
 /* Motor shaft torque minus prop torque at omega (falls with omega). */
 static double torque_balance(double omega, void *vctx)
 {
 	struct speed_ctx *c = vctx;
-	struct motor_op mo;
 	struct prop_point pp;
-	motor_at_speed(c->r->motor, c->v_src, c->r->esc.r_ohm, omega, &mo);
-	return mo.torque_Nm - prop_torque(c, omega, &pp);
+	return motor_torque(c->r, c->v_bus, c->throttle, omega) - prop_torque(c, omega, &pp);
 }
 
 static double thrust_error(double omega, void *vctx)
@@ -47,15 +54,16 @@ static double thrust_error(double omega, void *vctx)
 	return pp.thrust_N - c->target;
 }
 
-/* Fill an operating point from a speed and a source voltage v_src = t V_bus. */
+/* Fill an operating point from a speed and the throttle on v_bus. */
 static void fill_op(const struct rotor *r, const struct atmosphere *atm, double v_bus,
 		    double throttle, double omega, double v_axial, struct rotor_op *out)
 {
 	struct prop_point pp;
-	struct motor_op mo;
 	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN);
 	prop_eval(r->model, atm, rpm, v_axial, &pp);
-	motor_at_speed(r->motor, throttle * v_bus, r->esc.r_ohm, omega, &mo);
+	double i = drive_current(r->motor, &r->esc, v_bus, throttle, omega);
+	struct motor_op mo = {.current_a = i, .volts = esc_motor_voltage(&r->esc, throttle, v_bus, i)};
+	mo.electric_power_w = mo.volts * i;
 	memset(out, 0, sizeof *out);
 	out->throttle = throttle;
 	out->rpm = omega * RPM_PER_RAD_S;
@@ -67,7 +75,7 @@ static void fill_op(const struct rotor *r, const struct atmosphere *atm, double 
 	out->motor_current_a = mo.current_a;
 	out->motor_voltage_v = mo.volts;
 	out->motor_input_w = mo.electric_power_w;
-	out->bus_current_a = esc_bus_current(throttle, mo.current_a);
+	out->bus_current_a = esc_bus_current(&r->esc, throttle, v_bus, mo.current_a);
 	out->bus_power_w = out->bus_current_a * v_bus;
 	out->motor_efficiency = mo.electric_power_w > 0 ? pp.power_W / mo.electric_power_w : 0;
 	out->esc_efficiency = out->bus_power_w > 0 ? mo.electric_power_w / out->bus_power_w : 0;
@@ -84,8 +92,8 @@ enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere 
 	if (!(throttle >= 0 && throttle <= 1) || !(v_bus > 0))
 		return rs_error_set(err, RS_EINVAL, NULL, 0, 0,
 				    "rotor: throttle %g or bus voltage %g V out of range", throttle, v_bus);
-	struct speed_ctx c = {r, atm, throttle * v_bus, v_axial, 0, RS_OK};
-	double hi = r->motor->kv_rad_per_s_per_V * c.v_src; /* no-load bound: Q_motor < 0 there */
+	struct speed_ctx c = {r, atm, v_bus, throttle, v_axial, 0, RS_OK};
+	double hi = r->motor->kv_rad_per_s_per_V * throttle * v_bus; /* no-load bound: Q_motor < 0 there */
 	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S;
 	double flo = hi > lo ? torque_balance(lo, &c) : -1;
 	if (!(flo > 0)) {
@@ -109,7 +117,7 @@ static enum rs_status speed_for_thrust(const struct rotor *r, const struct atmos
 				       double thrust_N, double v_axial, double omega_max,
 				       double *omega, struct rs_error *err)
 {
-	struct speed_ctx c = {r, atm, 0, v_axial, thrust_N, RS_OK};
+	struct speed_ctx c = {r, atm, 0, 0, v_axial, thrust_N, RS_OK};
 	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S;
 	double flo = thrust_error(lo, &c), fhi = thrust_error(omega_max, &c);
 	if (!(fhi >= 0))
@@ -131,11 +139,9 @@ static double throttle_for_speed(const struct rotor *r, const struct atmosphere 
 {
 	struct prop_point pp;
 	prop_eval(r->model, atm, fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN), v_axial, &pp);
-	const struct motor *m = r->motor;
-	double kv = m->kv_rad_per_s_per_V;
-	double current = motor_i0(m, omega) + pp.torque_Nm * kv; /* Q = (I - I0)/Kv */
-	double v_src = omega / kv + current * (m->rm_ohm + r->esc.r_ohm);
-	return v_src / v_bus;
+	struct drive_op d;
+	drive_at_torque(r->motor, &r->esc, v_bus, omega, pp.torque_Nm, &d);
+	return d.duty;
 }
 
 enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *atm,

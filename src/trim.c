@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drive.h"
 #include "root.h"
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
@@ -50,20 +51,8 @@ static int case_rows(const struct trim_vehicle *tv, const struct trim_case *c, i
 double trim_rotor_power(const struct trim_vehicle *tv, double omega, double torque_Nm,
 			double *dP_domega, double *dP_dQ, double *current_a)
 {
-	const struct motor *m = tv->motor;
-	double kv = m->kv_rad_per_s_per_V, R = m->rm_ohm + tv->r_series_ohm;
-	double w = omega > I0_OMEGA_FLOOR ? omega : I0_OMEGA_FLOOR;
-	double i0 = omega > 0 ? motor_i0(m, omega) : 0.0;
-	double di0 = omega > 0 ? m->i0_exponent * motor_i0(m, w) / w : 0.0;
-	double I = i0 + torque_Nm * kv;            /* Q = (I - I0) / Kv */
-	double v_src = omega / kv + I * R;         /* throttle * V_bus */
-	if (current_a)
-		*current_a = I;
-	if (dP_domega)
-		*dP_domega = (1.0 / kv + R * di0) * I + v_src * di0;
-	if (dP_dQ)
-		*dP_dQ = R * kv * I + v_src * kv;
-	return v_src * I;
+	return drive_power(tv->motor, &tv->esc, tv->v_oc, omega, torque_Nm, dP_domega, dP_dQ,
+			   current_a);
 }
 
 struct loads {
@@ -358,7 +347,7 @@ static double wmax_fn(double w, void *vctx)
 	if (c->current)
 		return I - c->target_current;
 	const struct motor *m = c->tv->motor;
-	return w / m->kv_rad_per_s_per_V + I * (m->rm_ohm + c->tv->r_series_ohm) - c->v_bus;
+	return w / m->kv_rad_per_s_per_V + I * (motor_r_ohm(m) + c->tv->esc.r_ohm) - c->v_bus;
 }
 
 static double omega_max(const struct trim_vehicle *tv, double v_bus, double vax)
@@ -419,15 +408,25 @@ static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c
 		r->k_m[i] = L.T[i] > 1e-9 ? L.Q[i] / L.T[i] : 0;
 		P += trim_rotor_power(tv, x[i], L.Q[i], NULL, NULL, &r->current_a[i]);
 	}
+	/* bus: V^2 - V_oc V + R P(V) = 0; the drive losses depend on V a little,
+	 * so a few fixed-point passes (each contracts by the relative sag) */
+	double v_bus = tv->v_oc;
+	for (int it = 0; it < 4; it++) {
+		double disc = tv->v_oc * tv->v_oc - 4 * tv->pack_r_ohm * P;
+		v_bus = disc > 0 ? 0.5 * (tv->v_oc + sqrt(disc)) : 0;
+		if (!(v_bus > 0))
+			break;
+		P = tv->avionics_w;
+		for (int i = 0; i < v->n; i++)
+			P += drive_power(tv->motor, &tv->esc, v_bus, x[i], L.Q[i], NULL, NULL, NULL);
+	}
 	r->electric_power_w = P;
-	/* bus: V^2 - V_oc V + R P = 0 */
-	double disc = tv->v_oc * tv->v_oc - 4 * tv->pack_r_ohm * P;
-	r->v_bus = disc > 0 ? 0.5 * (tv->v_oc + sqrt(disc)) : 0;
+	r->v_bus = v_bus;
 	r->bus_current_a = r->v_bus > 0 ? P / r->v_bus : (double)INFINITY;
-	const struct motor *m = tv->motor;
 	for (int i = 0; i < v->n; i++) {
-		double v_src = x[i] / m->kv_rad_per_s_per_V + r->current_a[i] * (m->rm_ohm + tv->r_series_ohm);
-		r->throttle[i] = r->v_bus > 0 ? v_src / r->v_bus : (double)INFINITY;
+		struct drive_op d;
+		drive_at_torque(tv->motor, &tv->esc, r->v_bus, x[i], L.Q[i], &d);
+		r->throttle[i] = r->v_bus > 0 ? d.duty : (double)INFINITY;
 	}
 	r->tilt_deg = x[v->n] * 180.0 / M_PI;
 	r->speed_mps = horizontal(c->kind) ? x[v->n + 1] : 0;

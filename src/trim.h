@@ -32,6 +32,7 @@
 #include "battery.h"
 #include "error.h"
 #include "frame.h"
+#include "esc.h"
 #include "motor.h"
 #include "proptab.h"
 
@@ -42,7 +43,7 @@ struct trim_vehicle {
 	const struct vehicle *v;
 	const struct proptab *tab;
 	const struct motor *motor;
-	double r_series_ohm;        /* ESC resistance (in series with the motor's) */
+	struct esc esc;             /* each rotor's ESC (drive.h: resistance, diode, PWM losses) */
 	double current_limit_a;     /* min(motor max, ESC rating), per rotor */
 	double pack_r_ohm, v_oc;    /* battery: resistance, open-circuit voltage */
 	double avionics_w;

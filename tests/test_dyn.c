@@ -179,7 +179,7 @@ static void test_bus_clamp(void **state)
 	(void)state;
 	double t[4] = {0.8, 0.5, 0.3, 0.0}, e[4] = {10.0, 9.0, 9.5, 4.0}, I[4];
 	double v_oc = 24.0, rp = 0.05, rm = 0.12, pav = 5.0;
-	double V = dyn_bus_solve(v_oc, rp, rm, pav, 4, t, e, I);
+	double V = dyn_bus_solve(v_oc, rp, rm, pav, 0, 4, t, e, I);
 	/* bisection on f(V) = V - V_oc + R_p I_bus(V), from the top */
 	double lo = 1.0, hi = v_oc;
 	for (int it = 0; it < 200; it++) {
@@ -197,7 +197,7 @@ static void test_bus_clamp(void **state)
 	assert_close(I[3], 0, 0, 0);
 	assert_close(I[0], (t[0] * V - e[0]) / rm, 1e-15, 0);
 	/* all throttles 0: avionics only, V^2 - V_oc V + R_p P_av = 0 */
-	double t0[4] = {0}, V0 = dyn_bus_solve(v_oc, rp, rm, pav, 4, t0, e, I);
+	double t0[4] = {0}, V0 = dyn_bus_solve(v_oc, rp, rm, pav, 0, 4, t0, e, I);
 	assert_close(V0, 0.5 * (v_oc + sqrt(v_oc * v_oc - 4 * rp * pav)), 1e-15, 0);
 }
 

@@ -5,15 +5,38 @@
 static void test_equations(void **state)
 {
 	(void)state;
+	/* the ideal bridge (no diode, no ripple loss): V_m = d V_bus - I R_esc; I_bus = d I */
 	struct esc e = {.max_current_a = 30, .r_ohm = 0.004, .mass_kg = 0.03};
-	/* V_m = d V_bus - I R_esc; I_bus = d I */
 	assert_close(esc_motor_voltage(&e, 0.6, 25.2, 12), 0.6 * 25.2 - 12 * 0.004, 1e-15, 0);
-	assert_close(esc_bus_current(0.6, 12), 7.2, 1e-15, 0);
+	assert_close(esc_bus_current(&e, 0.6, 25.2, 12), 7.2, 1e-15, 0);
 	double d = esc_throttle(&e, 25.2, 14.0, 12);
 	assert_close(esc_motor_voltage(&e, d, 25.2, 12), 14.0, 1e-14, 0);
 	/* power balance: bus power = motor power + I^2 R_esc */
 	double vm = esc_motor_voltage(&e, d, 25.2, 12);
-	assert_close(25.2 * esc_bus_current(d, 12), vm * 12 + 12 * 12 * 0.004, 1e-13, 0);
+	assert_close(25.2 * esc_bus_current(&e, d, 25.2, 12), vm * 12 + 12 * 12 * 0.004, 1e-13, 0);
+}
+
+/* With the freewheel diodes and the ripple loss the power still balances:
+ * bus power = motor power + I^2 R_esc + (1 - d) V_f I (the diodes conduct
+ * in the off time) + G V^2 (d (1 - d))^2; at full throttle the diodes and
+ * the ripple vanish; no current, no diode drop. */
+static void test_losses(void **state)
+{
+	(void)state;
+	struct esc e;
+	esc_of_rating(30, &e);
+	assert_close(e.diode_v, ESC_DIODE_V, 0, 0);
+	assert_close(e.pwm_g_s, ESC_PWM_G_S, 0, 0);
+	double V = 25.2, I = 12, vm = 14.0;
+	double d = esc_throttle(&e, V, vm, I);
+	assert_close(esc_motor_voltage(&e, d, V, I), vm, 1e-14, 0);
+	double r = d * (1 - d);
+	double loss = I * I * e.r_ohm + (1 - d) * e.diode_v * I + e.pwm_g_s * V * V * r * r;
+	assert_close(V * esc_bus_current(&e, d, V, I), vm * I + loss, 1e-12, 0);
+	assert_true(d > (vm + I * e.r_ohm) / V); /* the diode drop costs duty */
+	assert_close(esc_motor_voltage(&e, 1.0, V, I), V - I * e.r_ohm, 1e-14, 0);
+	assert_close(esc_bus_current(&e, 1.0, V, I), I, 1e-15, 0);
+	assert_close(esc_motor_voltage(&e, 0.5, V, 0), 0.5 * V, 1e-15, 0);
 }
 
 static void test_size(void **state)
@@ -46,6 +69,7 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_equations),
+		cmocka_unit_test(test_losses),
 		cmocka_unit_test(test_size),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
