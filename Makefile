@@ -45,7 +45,7 @@ LIB      = $(BUILD)/librotorsizer.a
 BIN      = $(BUILD)/rotorsizer
 
 
-.PHONY: all deps test-deps run test check bench fuzz mpi install uninstall clean
+.PHONY: all deps test-deps run test check bench fit-props fuzz mpi install uninstall clean
 all: $(BIN) $(LIB)
 
 # Debian packages the build and the tests need; installed only when missing.
@@ -94,6 +94,16 @@ run: deps
 
 $(BUILD)/bench: bench/bench.c $(LIB)
 	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+# The planform families of generated propellers: APC families from the UIUC
+# geometries, the KDE carbon constants fitted on the stand tables, each
+# validated leave-one-out (tools/fit_prop_family.c, doc/prop-model.md).
+$(BUILD)/fit_prop_family: tools/fit_prop_family.c $(LIB)
+	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+fit-props: deps
+	@$(MAKE) --no-print-directory $(BUILD)/fit_prop_family
+	$(BUILD)/fit_prop_family data
 
 bench: deps
 	@$(MAKE) --no-print-directory $(BUILD)/bench $(BIN)

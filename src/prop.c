@@ -36,9 +36,10 @@
 #define PROP_MASS_RHO_KG_M3 1250.0
 #define PROP_MASS_HUB_FRACTION 0.20
 
-/* Chord rule for generated geometry: the mean c/R of the nine APC Thin
- * Electric blades measured by UIUC (Brandt & Selig 2011, data/props/apce_*),
- * at r/R = 0.15, 0.20, ..., 1.00. APC MR blades are of the same family. */
+/* Chord of the mass rule: the mean c/R of the nine APC Thin Electric blades
+ * measured by UIUC (Brandt & Selig 2011, data/props/apce_*), at r/R = 0.15,
+ * 0.20, ..., 1.00, to three decimals (the rule is the same for every family;
+ * the generated blades use the family table below). */
 static const double gen_r_R[18] = {0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55,
 				   0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00};
 static const double gen_c_R[18] = {0.128, 0.142, 0.163, 0.178, 0.187, 0.190, 0.189, 0.184,
@@ -56,22 +57,125 @@ double prop_mass_estimate_kg(double diameter_m)
 	return 2.0 * blade * (1.0 + PROP_MASS_HUB_FRACTION);
 }
 
-void prop_generate_geometry(double diameter_m, double pitch_m, int blades, size_t n,
-			    double *r_R, double *c_R, double *beta_rad)
+/* ---- families (prop.h) ------------------------------------------------ */
+
+const double prop_family_r_R[PROP_FAMILY_NST] = {0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45,
+						 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80,
+						 0.85, 0.90, 0.95, 1.00};
+
+/* Mean of the nine APC Thin Electric blades measured by UIUC (Brandt & Selig
+ * 2011; data/props/apce_*_geom.csv: 9x4.5, 9x6, 10x5, 10x7, 11x5.5, 11x8,
+ * 14x12, 17x12, 19x12), at the stations above: c/R, and the local geometric
+ * pitch 2 pi r tan(beta) over the nominal pitch. tests/test_prop.c checks
+ * these against the files. */
+#define APCE_C_R {0.1276, 0.1423, 0.1633, 0.1782, 0.1866, 0.1899, 0.1890, 0.1840, 0.1761, \
+		  0.1652, 0.1527, 0.1383, 0.1233, 0.1080, 0.0931, 0.0792, 0.0596, 0.0394}
+#define APCE_K_P {0.5947, 0.9297, 1.0517, 1.0569, 1.0434, 1.0292, 1.0237, 1.0220, 1.0215, \
+		  1.0219, 1.0211, 1.0225, 1.0246, 1.0333, 1.0288, 1.0281, 0.9907, 0.9411}
+/* Mean of the six APC Slow Flyer blades (UIUC; apcsf_*_geom.csv: 9x4.7, 9x6,
+ * 10x4.7, 10x7, 11x3.8, 11x7). */
+#define APCSF_C_R {0.1155, 0.1335, 0.1565, 0.1765, 0.1935, 0.2073, 0.2175, 0.2242, 0.2268, \
+		   0.2262, 0.2210, 0.2123, 0.1997, 0.1823, 0.1615, 0.1355, 0.0955, 0.0542}
+#define APCSF_K_P {0.5286, 0.7293, 0.8529, 0.9340, 0.9864, 1.0119, 1.0118, 1.0017, 0.9870, \
+		   0.9721, 0.9577, 0.9384, 0.9162, 0.8909, 0.8612, 0.8225, 0.7720, 0.7123}
+/* Mean of the three APC Sport blades (UIUC; apcsp_*_geom.csv: 10x6, 11x4,
+ * 14x13). */
+#define APCSP_C_R {0.1607, 0.1567, 0.1550, 0.1523, 0.1517, 0.1527, 0.1553, 0.1580, 0.1600, \
+		   0.1607, 0.1597, 0.1557, 0.1470, 0.1333, 0.1143, 0.0887, 0.0543, 0.0190}
+#define APCSP_K_P {0.5227, 0.8196, 1.0909, 1.1971, 1.2213, 1.2147, 1.1934, 1.1778, 1.1669, \
+		   1.1572, 1.1491, 1.1378, 1.1227, 1.1014, 1.0731, 1.0103, 0.9236, 0.8228}
+
+/* kdecf: KDE Direct's carbon multirotor blades have no published geometry;
+ * the APC Thin Electric planform with two global constants fitted on the
+ * shipped KDE stand rows (propeller alone, thrust and torque at the measured
+ * rpm in the test atmosphere; tools/fit_prop_family.c, `make fit-props`;
+ * validated leave-one-propeller-out in doc/prop-model.md). */
+#define KDECF_CHORD_SCALE 0.9308      /* fitted; pitch_scale held at 1 (as published) */
+#define KDECF_PITCH_SCALE 1.0
+
+static const struct prop_family families[] = {
+	{"apce", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0,
+	 "mean of the 9 APC Thin Electric blades measured by UIUC (Brandt & Selig 2011)"},
+	{"apcsf", "apcsf", APCSF_C_R, APCSF_K_P, 1.0, 1.0,
+	 "mean of the 6 APC Slow Flyer blades measured by UIUC (Brandt & Selig 2011)"},
+	{"apcsp", "apcsp", APCSP_C_R, APCSP_K_P, 1.0, 1.0,
+	 "mean of the 3 APC Sport blades measured by UIUC (Brandt & Selig 2011)"},
+	/* No APC Multirotor blade is measured in the project's data (UIUC has
+	 * none; APC's PER3 files are computed): the nearest measured APC family,
+	 * the thin-electric blade the MR line is drawn from, is used. */
+	{"apcmr", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0,
+	 "no measured APC MR blade: the APC Thin Electric mean (UIUC), see doc/prop-model.md"},
+	/* Generic injection-moulded (glass-filled nylon / polycarbonate)
+	 * multirotor propellers: no geometry or measurement in the project, so
+	 * the APC MR rule (itself the APC Thin Electric mean). */
+	{"plasticmr", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0,
+	 "no data: mapped to apcmr (the APC Thin Electric mean), see doc/prop-model.md"},
+	{"kdecf", "apce", APCE_C_R, APCE_K_P, KDECF_CHORD_SCALE, KDECF_PITCH_SCALE,
+	 "APC Thin Electric planform, chord and pitch scales fitted on the KDE Direct stand tables"},
+};
+
+size_t prop_family_count(void)
 {
-	(void)blades;
+	return sizeof families / sizeof families[0];
+}
+
+const struct prop_family *prop_family_at(size_t i)
+{
+	return i < prop_family_count() ? &families[i] : NULL;
+}
+
+const struct prop_family *prop_family_find(const char *name)
+{
+	for (size_t i = 0; name && i < prop_family_count(); i++)
+		if (strcmp(families[i].name, name) == 0)
+			return &families[i];
+	return NULL;
+}
+
+const struct prop_family *prop_family_resolve(const char *name)
+{
+	const struct prop_family *f = prop_family_find(name);
+	return f ? f : prop_family_find(PROP_FAMILY_DEFAULT);
+}
+
+/* Linear interpolation in the family stations (held beyond the ends). */
+static double family_interp(const double *y, double x)
+{
+	const double *r = prop_family_r_R;
+	if (x <= r[0])
+		return y[0];
+	if (x >= r[PROP_FAMILY_NST - 1])
+		return y[PROP_FAMILY_NST - 1];
+	size_t k = 0;
+	while (k + 2 < PROP_FAMILY_NST && r[k + 1] <= x)
+		k++;
+	return y[k] + (x - r[k]) / (r[k + 1] - r[k]) * (y[k + 1] - y[k]);
+}
+
+/* Blade angle of a generated blade at r/R = x: tan beta = s k_P(x) P / (2 pi r). */
+static double family_beta(const struct prop_family *f, double pitch_m, double R, double x)
+{
+	return atan(f->pitch_scale * family_interp(f->k_P, x) * pitch_m / (2.0 * M_PI * x * R));
+}
+
+void prop_family_geometry(const struct prop_family *f, double diameter_m, double pitch_m,
+			  size_t n, double *r_R, double *c_R, double *beta_rad)
+{
 	double R = 0.5 * diameter_m;
 	for (size_t i = 0; i < n; i++) {
 		double x = n > 1 ? 0.15 + 0.85 * (double)i / (double)(n - 1) : 0.75;
-		size_t k = 0;
-		while (k + 2 < 18 && gen_r_R[k + 1] <= x)
-			k++;
-		double w = (x - gen_r_R[k]) / (gen_r_R[k + 1] - gen_r_R[k]);
 		r_R[i] = x;
-		c_R[i] = gen_c_R[k] + w * (gen_c_R[k + 1] - gen_c_R[k]);
-		/* constant geometric pitch: tan beta = P / (2 pi r) */
-		beta_rad[i] = atan(pitch_m / (2.0 * M_PI * x * R));
+		c_R[i] = f->chord_scale * family_interp(f->c_R, x);
+		beta_rad[i] = family_beta(f, pitch_m, R, x);
 	}
+}
+
+void prop_generate_geometry(const char *family, double diameter_m, double pitch_m, int blades,
+			    size_t n, double *r_R, double *c_R, double *beta_rad)
+{
+	(void)blades; /* the planforms are per blade; B enters the BEMT's solidity */
+	prop_family_geometry(prop_family_resolve(family), diameter_m, pitch_m, n, r_R, c_R,
+			     beta_rad);
 }
 
 static void dirname_of(const char *path, char *dir, size_t size)
@@ -776,6 +880,7 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 {
 	size_t ng = 0;
 	double *gr = NULL, *gc = NULL, *gb = NULL;
+	const struct prop_family *fam = NULL; /* set for a generated blade */
 	struct prop_model *m = calloc(1, sizeof *m);
 	if (!m) {
 		rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
@@ -811,7 +916,8 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 			rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 			goto fail;
 		}
-		prop_generate_geometry(p->diameter_m, p->pitch_m, p->blades, ng, gr, gc, gb);
+		fam = m->o.family ? m->o.family : prop_family_resolve(p->family);
+		prop_family_geometry(fam, p->diameter_m, p->pitch_m, ng, gr, gc, gb);
 	}
 	/* elements: cosine spacing from the first station to the tip, midpoints */
 	int ne = m->o.n_elem;
@@ -828,8 +934,8 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 		m->dr[i] = (eb - ea) * m->R;
 		m->c[i] = m->c_R[i] * m->R;
 		m->beta[i] = interp(gr, gb, ng, x);
-		if (!p->geometry[0]) /* generated: the exact constant-pitch rule */
-			m->beta[i] = atan(p->pitch_m / (2.0 * M_PI * m->r[i]));
+		if (fam) /* generated: the family's pitch rule at the element itself */
+			m->beta[i] = family_beta(fam, p->pitch_m, m->R, x);
 		m->sig[i] = m->B * m->c[i] / (2.0 * M_PI * m->r[i]);
 		double w = (x - m->o.blend_r0) / (m->o.blend_r1 - m->o.blend_r0);
 		if (!(m->o.blend_r1 > m->o.blend_r0))
@@ -855,6 +961,7 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 	free(gr);
 	free(gc);
 	free(gb);
+	m->o.family = NULL; /* read only here: the caller's record need not outlive m */
 	return m;
 fail:
 	free(gr);

@@ -54,6 +54,7 @@ struct prop_point {
 };
 
 struct prop_model;
+struct prop_family;
 
 /* Choices of the BEMT model (prop_bemt_opts_default() gives the documented
  * default; the validation compares variants with these). */
@@ -89,6 +90,9 @@ struct prop_bemt_opts {
 	bool re_swirl;                 /* Re and Mach from W = Omega r (1 - a') / cos phi (a second
 				  * solution pass with the swirl of the first); false: Omega r / cos phi */
 	double stall_delay_cr_max;     /* c/r used by the stall delay is capped here (0 = no cap) */
+	const struct prop_family *family; /* generated blades only: this planform instead of
+				  * the propeller's family (NULL = prop_family_resolve(p->family));
+				  * read only during model creation */
 };
 #define PROP_MAX_ELEM 64
 
@@ -106,10 +110,45 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 int prop_model_geometry(const struct prop_model *m, const double **r_R,
 			const double **c_R, const double **beta_rad);
 
-/* Generated geometry for a propeller without a geometry file (the rule in
- * prop.c): fills n stations r/R, c/R, beta (rad). */
-void prop_generate_geometry(double diameter_m, double pitch_m, int blades, size_t n,
-			    double *r_R, double *c_R, double *beta_rad);
+/* ---- families: the generated blade of a propeller known by D x P x B ----
+ *
+ * A propeller without a geometry file gets the planform of its `family`
+ * (doc/prop-model.md, "Families for propellers known by D x P"): chord
+ * c/R = chord_scale * c_R(r/R) and blade angle
+ * tan beta = pitch_scale * k_P(r/R) * P / (2 pi r), with c_R and k_P (local
+ * geometric pitch over nominal pitch) tabulated at PROP_FAMILY_NST stations
+ * r/R = 0.15, 0.20, ..., 1.00 (prop_family_r_R) and interpolated linearly.
+ * The table is in prop.c, each family with its source; an unknown family
+ * gets PROP_FAMILY_DEFAULT. */
+#define PROP_FAMILY_NST 18
+#define PROP_FAMILY_DEFAULT "apce"     /* the best-measured family (9 UIUC blades) */
+struct prop_family {
+	char name[32];                 /* the `family` column value */
+	char planform[32];             /* the family whose members give c_R and k_P */
+	double c_R[PROP_FAMILY_NST];   /* chord over tip radius at prop_family_r_R[] */
+	double k_P[PROP_FAMILY_NST];   /* local geometric pitch / nominal pitch */
+	double chord_scale;            /* multiplies c_R (1 = the members' mean) */
+	double pitch_scale;            /* multiplies k_P (1 = the members' mean) */
+	const char *source;            /* where the numbers come from (static text) */
+};
+extern const double prop_family_r_R[PROP_FAMILY_NST];
+
+/* The family table: count, entry i, look-up by name (NULL when unknown). */
+size_t prop_family_count(void);
+const struct prop_family *prop_family_at(size_t i);
+const struct prop_family *prop_family_find(const char *name);
+/* The family whose planform a propeller of family `name` gets: its own, or
+ * PROP_FAMILY_DEFAULT when the name is not in the table (never NULL). */
+const struct prop_family *prop_family_resolve(const char *name);
+
+/* Generated geometry of a propeller of the given family (name, resolved as
+ * prop_family_resolve; NULL = the default): fills n stations r/R in
+ * [0.15, 1], c/R, beta (rad). */
+void prop_generate_geometry(const char *family, double diameter_m, double pitch_m, int blades,
+			    size_t n, double *r_R, double *c_R, double *beta_rad);
+/* The same from an explicit family record (e.g. one being fitted). */
+void prop_family_geometry(const struct prop_family *f, double diameter_m, double pitch_m,
+			  size_t n, double *r_R, double *c_R, double *beta_rad);
 
 /* The documented mass estimate (kg) from diameter (prop.c). */
 double prop_mass_estimate_kg(double diameter_m);

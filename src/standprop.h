@@ -1,0 +1,57 @@
+/* standprop.h: the propeller model alone against the maker test stands.
+ *
+ * For every row of the shipped stand tables (stand.h) whose propeller is in
+ * the database, the BEMT model of that propeller is run at the measured rpm
+ * in the table's test atmosphere (stand_atmosphere) at zero inflow and
+ * compared with the measured thrust and shaft torque: e = model/measured - 1.
+ * Thrust: every row with measured thrust > 0. Torque: rows with measured
+ * torque >= STAND_TORQUE_MIN_NM (KDE prints torque to 0.01 N m). RMS and
+ * mean are pooled over rows, overall and per propeller. This isolates the
+ * propeller from the motor and ESC models.
+ *
+ * Ownership: standprop_validate() fills a summary whose per-propeller array
+ * the caller releases with standprop_summary_free().
+ */
+#ifndef RS_STANDPROP_H
+#define RS_STANDPROP_H
+
+#include <stddef.h>
+
+#include "error.h"
+#include "planet.h"
+#include "prop.h"
+#include "stand.h"
+
+struct standprop_stats {
+	size_t n_thrust, n_torque;         /* rows in each figure */
+	double thrust_rms, thrust_mean;    /* relative, 0.05 = 5 % */
+	double torque_rms, torque_mean;
+};
+
+struct standprop_prop {
+	const struct prop *prop;           /* the matched propeller (database row) */
+	struct standprop_stats s;
+};
+
+struct standprop_summary {
+	size_t n_rows;                     /* stand rows seen */
+	size_t n_unmatched;                /* rows whose propeller is not in the database */
+	struct standprop_stats all;        /* pooled over every matched row */
+	size_t nprops;
+	struct standprop_prop *props;      /* one per distinct propeller, in first-seen order */
+};
+
+/* Which rows take part: all (NULL filter), or only those whose propeller
+ * the filter accepts (e.g. leave one propeller out of a fit). */
+typedef int standprop_filter(const struct prop *p, void *ctx);
+
+/* Run the model over the rows of s. earth: the planet for the test
+ * atmosphere; airfoil_dir: the polars; opts: BEMT options (NULL = defaults;
+ * opts->family, if set, replaces the planform of every generated blade). */
+enum rs_status standprop_validate(const struct stand *s, const struct planet *earth,
+				  const char *airfoil_dir, const struct prop_bemt_opts *opts,
+				  standprop_filter *filter, void *ctx,
+				  struct standprop_summary *out, struct rs_error *err);
+void standprop_summary_free(struct standprop_summary *s);
+
+#endif
