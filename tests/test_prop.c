@@ -64,7 +64,7 @@ static struct prop_model *model(const struct prop *p, const char *kind)
 static void test_table(void **state)
 {
 	(void)state;
-	assert_int_equal(nprops, 39);
+	assert_int_equal(nprops, 55); /* 31 UIUC, 8 APC MR, 16 KDE carbon */
 	const struct prop *p = prop_find(props, nprops, "apce_10x5");
 	assert_non_null(p);
 	assert_close(p->diameter_m, 0.254, 1e-12, 0);
@@ -166,8 +166,21 @@ static void test_climb(void **state)
 	}
 }
 
-/* The MR props get a generated blade: beta from constant pitch, an APC-like
- * chord; their static CT and CP are in the range of measured 2-blade props. */
+/* Linear interpolation in a family's stations (prop.h). */
+static double family_at(const double *y, double x)
+{
+	const double *r = prop_family_r_R;
+	if (x <= r[0])
+		return y[0];
+	size_t k = 0;
+	while (k + 2 < PROP_FAMILY_NST && r[k + 1] <= x)
+		k++;
+	return y[k] + (x - r[k]) / (r[k + 1] - r[k]) * (y[k + 1] - y[k]);
+}
+
+/* The MR and KDE props get a generated blade: their family's chord and pitch
+ * rule (prop.h) at every element; their static CT and CP are in the range of
+ * measured props. */
 static void test_generated_geometry(void **state)
 {
 	(void)state;
@@ -177,19 +190,25 @@ static void test_generated_geometry(void **state)
 		const struct prop *p = &props[i];
 		if (p->geometry[0])
 			continue;
+		const struct prop_family *f = prop_family_resolve(p->family);
+		assert_string_equal(f->name, p->family); /* every shipped family is in the table */
 		struct prop_model *m = model(p, "bemt");
 		const double *r, *c, *b;
 		int ne = prop_model_geometry(m, &r, &c, &b);
 		assert_true(ne >= 10);
 		for (int k = 0; k < ne; k++) {
 			double R = p->diameter_m / 2;
-			assert_close(tan(b[k]) * 2 * PI * r[k] * R, p->pitch_m, 1e-9, 0);
+			assert_close(tan(b[k]) * 2 * PI * r[k] * R,
+				     f->pitch_scale * family_at(f->k_P, r[k]) * p->pitch_m, 1e-9, 0);
+			assert_close(c[k], f->chord_scale * family_at(f->c_R, r[k]), 1e-12, 0);
 			assert_true(c[k] > 0.02 && c[k] < 0.25);
 			assert_true(k == 0 || r[k] > r[k - 1]);
-			assert_true(k == 0 || b[k] < b[k - 1]);
+			assert_true(k == 0 || r[k] < 0.3 || b[k] < b[k - 1]);
 		}
 		struct prop_point pt;
 		prop_eval(m, &atm, 5000, 0, &pt);
+		if (!(pt.ct > 0.06 && pt.ct < 0.15 && pt.cp > 0.015 && pt.cp < 0.08))
+			print_error("%s: CT %g CP %g\n", p->id, pt.ct, pt.cp);
 		assert_true(pt.ct > 0.06 && pt.ct < 0.15);
 		assert_true(pt.cp > 0.015 && pt.cp < 0.08);
 		prop_model_free(m);
