@@ -54,4 +54,23 @@ enum rs_status standprop_validate(const struct stand *s, const struct planet *ea
 				  struct standprop_summary *out, struct rs_error *err);
 void standprop_summary_free(struct standprop_summary *s);
 
+/* The fit of a family's constant on the stand rows (doc/prop-model.md):
+ * the chord scale over the family's planform (pitch as published), least
+ * squares of the thrust and torque relative errors pooled over the rows of
+ * the family's propellers (torque rows as above), NLopt BOBYQA on
+ * [0.5, 2]. Rows of `skip` (NULL: none) are left out. *out is the family
+ * record with the fitted chord_scale; *evals (may be NULL) the model runs.
+ * RS_ENOTFOUND when the family is not in the table or has no rows. */
+enum rs_status standprop_family_fit(const struct stand *s, const struct planet *earth,
+				    const char *airfoil_dir, const char *family,
+				    const struct prop *skip, struct prop_family *out, int *evals,
+				    struct rs_error *err);
+
+/* The family of p refitted with p's own rows left out (for leave-one-out
+ * checks). RS_ENOTFOUND when p has a geometry file or its family is not the
+ * one fitted on the stands (STAND_PROP_FAMILY). */
+enum rs_status standprop_family_loo(const struct stand *s, const struct planet *earth,
+				    const char *airfoil_dir, const struct prop *p,
+				    struct prop_family *out, struct rs_error *err);
+
 #endif

@@ -348,7 +348,22 @@ static int kdecf(const struct stand *stand, const struct planet *earth, const ch
 	printf("\nfamily %s on the KDE stand rows (propeller alone, measured rpm, test atmosphere), "
 	       "%s\n", STAND_PROP_FAMILY,
 	       npar == 1 ? "chord scale fitted, pitch as published" : "chord and pitch scales fitted");
-	if (stand_eval(&f, one, &s0) || fit_constants(&f, npar, x) || stand_eval(&f, x, &s1))
+	if (stand_eval(&f, one, &s0))
+		return -1;
+	if (npar == 1) {
+		struct prop_family lf;
+		struct rs_error err = {0};
+		if (standprop_family_fit(stand, earth, afdir, STAND_PROP_FAMILY, NULL, &lf, &f.evals,
+					 &err)) {
+			fprintf(stderr, "fit_prop_family: %s\n", err.msg);
+			return -1;
+		}
+		x[0] = lf.chord_scale;
+		x[1] = 1.0;
+	} else if (fit_constants(&f, npar, x)) {
+		return -1;
+	}
+	if (stand_eval(&f, x, &s1))
 		return -1;
 	printf("  fitted: chord_scale %.4f, pitch_scale %.4f (%d evaluations)\n", x[0], x[1],
 	       f.evals);
@@ -363,7 +378,21 @@ static int kdecf(const struct stand *stand, const struct planet *earth, const ch
 		struct fit fo = {.stand = stand, .earth = earth, .afdir = afdir, .only = p};
 		struct standprop_summary sl;
 		double xl[2];
-		if (fit_constants(&fl, npar, xl) || stand_eval(&fo, xl, &sl))
+		if (npar == 1) { /* the library's fit, as the shipped constant */
+			struct prop_family lf;
+			struct rs_error err = {0};
+			if (standprop_family_fit(stand, earth, afdir, STAND_PROP_FAMILY, p, &lf, NULL,
+						 &err)) {
+				fprintf(stderr, "fit_prop_family: %s\n", err.msg);
+				return -1;
+			}
+			xl[0] = lf.chord_scale;
+			xl[1] = 1.0;
+			(void)fl;
+		} else if (fit_constants(&fl, npar, xl)) {
+			return -1;
+		}
+		if (stand_eval(&fo, xl, &sl))
 			return -1;
 		const struct standprop_stats *a = &s0.props[k].s, *b = &s1.props[k].s, *c = &sl.all;
 		printf("  %-22s %+6.1f %% %+6.1f %%                  %5.1f %+6.1f, %5.1f %+6.1f %%       "
