@@ -279,6 +279,19 @@ static void test_stand_fit(void **state)
 	}
 	assert_int_equal(nt, sum.all.n_thrust);
 	assert_close(sqrt(t2 / (double)nt), sum.all.thrust_rms, 1e-12, 0);
+	/* the shipped constant is the library's fit (4 decimals), and a
+	 * leave-one-out refit stays close to it */
+	struct prop_family fit;
+	int evals = 0;
+	assert_int_equal(standprop_family_fit(s, earth, AFDIR, STAND_PROP_FAMILY, NULL, &fit, &evals,
+					      &err), RS_OK);
+	assert_close(fit.chord_scale, prop_family_find(STAND_PROP_FAMILY)->chord_scale, 0, 1e-4);
+	assert_true(evals > 2);
+	const struct prop *p12 = rs_db_prop(db, "kdecf_12.5x4.3_3b", &err);
+	assert_int_equal(standprop_family_loo(s, earth, AFDIR, p12, &fit, &err), RS_OK);
+	assert_close(fit.chord_scale, 0.949, 0, 2e-3);
+	assert_int_equal(standprop_family_loo(s, earth, AFDIR, rs_db_prop(db, "apce_10x5", &err), &fit,
+					      &err), RS_ENOTFOUND);
 	standprop_summary_free(&sum);
 	standprop_summary_free(&apce);
 	stand_free(s);
