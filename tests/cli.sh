@@ -49,7 +49,7 @@ design="--rotors 6 --motor kde2814xf-515 --prop apce_11x5.5 --battery gens-ace-6
 # --- good paths --------------------------------------------------------------
 expect_ok "data check" "all files valid" data check
 expect_ok "help" "usage: rotorsizer" --help
-for c in point prop motor validate data; do expect_ok "$c --help" "usage: rotorsizer $c" $c --help; done
+for c in point prop motor rotor validate data; do expect_ok "$c --help" "usage: rotorsizer $c" $c --help; done
 expect_ok "point json" '"auw_kg"' point $design --json
 expect_ok "global option after command" "all files valid" data check --data data
 expect_ok "prop csv" "rpm,speed_mps,ct,cp" prop --prop apce_10x5 --rpm 4000,5000 --csv
@@ -172,6 +172,76 @@ expect_fail "inertia impossible body" "exceeds the sum of the other two" point $
 expect_fail "mega is not milli" 'unknown unit "MA"' motor --motor kde2814xf-515 --volts 22 --current 1MA
 expect_fail "json and csv" "--json and --csv exclude each other" prop --prop apce_10x5 --json --csv
 expect_ok "unit in any case where unambiguous" "efficiency" motor --motor kde2814xf-515 --volts 22v --current 10A
+
+# --- rotor: one drive on a test stand ----------------------------------------------
+rd="--motor kde2814xf-515 --prop apce_11x5.5 --volts 22.2"
+rkeys="throttle rpm thrust_n torque_nm shaft_power_w motor_current_a motor_voltage_v supply_current_a electric_power_w g_per_w warnings"
+# jnum KEY FILE: the value of KEY in a one-point JSON output
+jnum() { sed -n "s/.*\"$1\":\([^,}]*\).*/\1/p" "$2"; }
+# close A B TOL: |A - B| <= TOL
+close() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= t) }'; }
+# every key in every point, in each of the three modes
+for mode in "--throttle 0.3,80%" "--thrust 5N,700g" "--rpm 4000,7000"; do
+  if "$bin" rotor $rd $mode --json >"$tmp/r.json" 2>"$tmp/stderr"; then
+    missing=""
+    for k in $rkeys; do [ "$(grep -o "\"$k\":" "$tmp/r.json" | wc -l)" -eq 2 ] || missing="$missing $k"; done
+    if [ -z "$missing" ] && grep -q '^{"points":\[{"throttle":' "$tmp/r.json"; then ok; else bad "rotor $mode --json: keys missing or repeated:$missing"; fi
+  else bad "rotor $mode --json: $(cat "$tmp/stderr")"; fi
+done
+# the three modes agree: the thrust and the rpm at a throttle, fed back, give that throttle
+"$bin" rotor $rd --throttle 0.6 --json > "$tmp/r1.json" 2>/dev/null
+t1=$(jnum thrust_n "$tmp/r1.json"); n1=$(jnum rpm "$tmp/r1.json")
+"$bin" rotor $rd --thrust "$t1" --json > "$tmp/r2.json" 2>/dev/null
+"$bin" rotor $rd --rpm "$n1" --json > "$tmp/r3.json" 2>/dev/null
+if close "$(jnum throttle "$tmp/r2.json")" 0.6 1e-6; then ok; else bad "rotor: --thrust $t1 gives throttle $(jnum throttle "$tmp/r2.json"), not 0.6"; fi
+if close "$(jnum throttle "$tmp/r3.json")" 0.6 1e-6; then ok; else bad "rotor: --rpm $n1 gives throttle $(jnum throttle "$tmp/r3.json"), not 0.6"; fi
+if close "$(jnum rpm "$tmp/r2.json")" "$n1" 1e-3; then ok; else bad "rotor: --thrust $t1 gives $(jnum rpm "$tmp/r2.json") rpm, not $n1"; fi
+# thrust in grams, gram-force and kilogram-force is the same as in newtons (g0 = 9.80665 m/s2)
+"$bin" rotor $rd --thrust 500g,1.2kg,300gf --csv | cut -d, -f1 > "$tmp/rg.csv" 2>/dev/null
+"$bin" rotor $rd --thrust 4.903325,11.76798,2.941995N --csv | cut -d, -f1 > "$tmp/rn.csv" 2>/dev/null
+if [ "$(wc -l < "$tmp/rg.csv")" -eq 4 ] && cmp -s "$tmp/rg.csv" "$tmp/rn.csv"; then ok; else bad "rotor: thrust in g and in N differ: $(tr '\n' ' ' < "$tmp/rg.csv") / $(tr '\n' ' ' < "$tmp/rn.csv")"; fi
+# A:B:STEP counts, B included within rounding
+for spec in "--throttle 0.2:0.8:0.1 7" "--throttle 10%:100%:10% 10" "--rpm 3000:6000:1000 4" "--thrust 1N:2N:0.25N 5" "--throttle 0.5:0.5:0.1 1"; do
+  set -- $spec
+  c=$("$bin" rotor $rd $1 $2 --json 2>/dev/null | grep -o '"throttle":' | wc -l)
+  if [ "$c" -eq "$3" ]; then ok; else bad "rotor $1 $2: $c points, expected $3"; fi
+done
+"$bin" rotor $rd --throttle 0:1:0.25 --csv > "$tmp/r.csv" 2>"$tmp/stderr"
+if [ "$(head -1 "$tmp/r.csv")" = "throttle,rpm,thrust_n,torque_nm,shaft_power_w,motor_current_a,motor_voltage_v,supply_current_a,electric_power_w,g_per_w,warnings" ] &&
+   [ "$(wc -l < "$tmp/r.csv")" -eq 6 ] && [ "$(sed -n 6p "$tmp/r.csv" | cut -d, -f1)" = 1 ]; then ok; else bad "rotor --csv: $(head -2 "$tmp/r.csv")"; fi
+expect_ok "rotor text" "kde2814xf-515 (KDE Direct KDE2814XF-515) with apce_11x5.5" rotor $rd --throttle 50%
+expect_ok "rotor warnings" '"warnings":["motor over current: ' rotor --motor kde2814xf-515 --prop apce_11x5.5 --volts 40 --throttle 1 --json
+expect_ok "rotor no warnings" '"warnings":[]}]}' rotor $rd --throttle 0.5 --json
+expect_fail "rotor unknown motor" "unknown motor 'nope'" rotor --motor nope --prop apce_11x5.5 --volts 22.2 --throttle 0.5
+expect_fail "rotor unknown prop" "unknown propeller 'nope'" rotor --motor kde2814xf-515 --prop nope --volts 22.2 --throttle 0.5
+expect_fail "rotor missing motor" "rotor: --motor ID, --prop ID and --volts V are required" rotor --prop apce_11x5.5 --volts 22.2 --throttle 0.5
+expect_fail "rotor missing prop" "rotor: --motor ID, --prop ID and --volts V are required" rotor --motor kde2814xf-515 --volts 22.2 --throttle 0.5
+expect_fail "rotor missing volts" "rotor: --motor ID, --prop ID and --volts V are required" rotor --motor kde2814xf-515 --prop apce_11x5.5 --throttle 0.5
+expect_fail "rotor volts 0" "option --volts: 0 is outside" rotor --motor kde2814xf-515 --prop apce_11x5.5 --volts 0 --throttle 0.5
+expect_fail "rotor volts negative" "option --volts: -3 is outside" rotor --motor kde2814xf-515 --prop apce_11x5.5 --volts -3 --throttle 0.5
+expect_fail "rotor volts not a number" "option --volts: expected a number" rotor --motor kde2814xf-515 --prop apce_11x5.5 --volts abc --throttle 0.5
+expect_fail "rotor throttle 120%" "option --throttle: 120% is outside 0..1" rotor $rd --throttle 120%
+expect_fail "rotor throttle negative" "option --throttle: -0.1 is outside 0..1" rotor $rd --throttle -0.1
+expect_fail "rotor throttle 50 without %" "option --throttle: 50 is outside 0..1" rotor $rd --throttle 50
+expect_fail "rotor throttle in a list" "option --throttle: 1.5 is outside" rotor $rd --throttle 0.5,1.5
+expect_fail "rotor throttle not a number" "option --throttle: expected a throttle" rotor $rd --throttle half
+expect_fail "rotor two modes" "rotor: give exactly one of --throttle LIST, --thrust LIST and --rpm LIST" rotor $rd --throttle 0.5 --rpm 5000
+expect_fail "rotor no mode" "rotor: give exactly one of --throttle LIST, --thrust LIST and --rpm LIST" rotor $rd
+expect_fail "rotor json and csv" "rotor: --json and --csv exclude each other" rotor $rd --throttle 0.5 --json --csv
+expect_fail "rotor bad list step 0" "option --rpm: expected A:B:STEP with A <= B, STEP > 0" rotor $rd --rpm 1:2:0
+expect_fail "rotor bad list B < A" "option --throttle: expected A:B:STEP with A <= B" rotor $rd --throttle 0.8:0.2:0.1
+expect_fail "rotor bad list too many points" "at most 1000 points" rotor $rd --throttle 0:1:0.0001
+expect_fail "rotor bad list empty item" "option --thrust: an empty item" rotor $rd --thrust 1,,2
+expect_fail "rotor bad list four parts" "option --rpm: expected A:B:STEP" rotor $rd --rpm 1:2:3:4
+expect_fail "rotor thrust unit" "option --thrust: unknown unit" rotor $rd --thrust 5V
+expect_fail "rotor rpm 0" "option --rpm: 0 is outside" rotor $rd --rpm 0
+expect_fail "rotor thrust beyond full throttle" "reaches at most" rotor $rd --thrust 1N,30N --json
+# the message names the largest thrust, in N and in g; an analysis limit is exit 1
+"$bin" rotor $rd --thrust 30N >/dev/null 2>&1; rc=$?
+if grep -qE 'a thrust of 30 N \(3059 g\) is beyond full throttle: .* at most [0-9.]+ N \([0-9]+ g\) on 22.20 V' "$tmp/stderr" &&
+   [ $rc -eq 1 ]; then ok; else bad "rotor thrust beyond full throttle: exit $rc, $(cat "$tmp/stderr")"; fi
+expect_fail "rotor rpm beyond full throttle" "20000 rpm is beyond full throttle" rotor $rd --rpm 20000 --csv
+if grep -qE 'reaches at most [0-9]+ rpm on 22.20 V' "$tmp/stderr"; then ok; else bad "rotor rpm beyond full throttle: $(cat "$tmp/stderr")"; fi
 
 # --- trim and control: published verdicts and bad input --------------------------
 # Du, Quan, Yang and Cai (JGCD 2015), their parameters: m 1.535 kg, g 9.80, d 0.275 m,
