@@ -23,6 +23,7 @@
 #include "utf8.h"
 #include "validate_motor.h"
 #include "validate_prop.h"
+#include "validate_stand.h"
 
 #define NTHR 20       /* throttle points, 5 % to 100 % */
 #define NPAY 13       /* payload points */
@@ -95,6 +96,17 @@ struct buildreport {
 	struct validate_motor_stats vm;
 	size_t vm_nmotors;
 	struct validate_motor_result motor_row;
+	/* the whole drive against the test stands, and the shipped band */
+	struct rs_accuracy acc;
+	bool have_vs, have_vs_row;
+	struct vstand_figures vs, vs_loo;
+	size_t vs_rows, vs_tables;
+	struct vstand_table vs_row;      /* this motor's table */
+	size_t vs_npoints;
+	struct vstand_point *vs_points;  /* (b), leave-one-out */
+	char vs_motor[64];               /* the id of the motor of each point's table: this one */
+	size_t vs_table;                 /* its table index, or (size_t)-1 */
+	char vs_error[400];
 };
 
 
@@ -397,6 +409,30 @@ static void collect_accuracy(struct buildreport *r, const struct rs_db *db)
 	} else {
 		snprintf(r->vm_error, sizeof r->vm_error, "%.390s", err.msg);
 	}
+	r->acc = *rs_db_accuracy(db);
+	struct vstand_summary vs;
+	rs_error_clear(&err);
+	r->vs_table = (size_t)-1;
+	if (vstand_compute(db, &vs, &err) == RS_OK) {
+		r->have_vs = vs.rows > 0;
+		r->vs = vs.overall;
+		r->vs_loo = vs.overall_loo;
+		r->vs_rows = vs.rows;
+		r->vs_tables = vs.ntables;
+		for (size_t i = 0; i < vs.ntables; i++)
+			if (!strcmp(vs.tables[i].motor_id, r->d.motor->id)) {
+				r->vs_row = vs.tables[i];
+				r->have_vs_row = true;
+				r->vs_table = i;
+			}
+		r->vs_points = vs.points;
+		r->vs_npoints = vs.npoints;
+		vs.points = NULL;
+		vs.npoints = 0;
+		vstand_free(&vs);
+	} else {
+		snprintf(r->vs_error, sizeof r->vs_error, "%.390s", err.msg);
+	}
 }
 
 static void collect_measured(struct buildreport *r)
@@ -527,6 +563,7 @@ void buildreport_free(struct buildreport *r)
 			design_build_free(&pp->b);
 	}
 	validate_prop_table_free(&r->meas);
+	free(r->vs_points);
 	free(r);
 }
 
@@ -952,6 +989,57 @@ static enum rs_status plot_rotor_out(const struct planet_part *pp, const struct 
 	return write_chart(o, base, &c, err);
 }
 
+/* The stand comparison: (b) of validate stand, supply power at the measured
+ * thrust, predicted (leave-one-out) against measured, with the diagonal;
+ * below, the relative error. This motor's rows apart. */
+static enum rs_status plot_stand(const struct buildreport *r, const struct out_dir *o, struct rs_error *err)
+{
+	size_t n = r->vs_npoints, na = 0, nb = 0;
+	double *buf = calloc(6 * (n ? n : 1), sizeof *buf);
+	if (!buf)
+		return rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
+	double *xa = buf, *ya = buf + n, *ea = buf + 2 * n, *xb = buf + 3 * n, *yb = buf + 4 * n, *eb = buf + 5 * n;
+	double top = 0;
+	for (size_t i = 0; i < n; i++) {
+		const struct vstand_point *p = &r->vs_points[i];
+		bool mine = p->table == r->vs_table;
+		double *x = mine ? xb : xa, *y = mine ? yb : ya, *e = mine ? eb : ea;
+		size_t *k = mine ? &nb : &na;
+		x[*k] = p->measured_w;
+		y[*k] = p->predicted_w;
+		e[*k] = 100 * (p->predicted_w / p->measured_w - 1);
+		(*k)++;
+		top = fmax(top, fmax(p->measured_w, p->predicted_w));
+	}
+	double dx[2] = {0, top}, zero[2] = {0, 0};
+	char mine[96];
+	snprintf(mine, sizeof mine, "this motor (%s)", r->d.motor->id);
+	plot_text_clean(mine);
+	struct plot_chart c;
+	plot_chart_init(&c);
+	c.title = "The drive model against the test stands: supply power at the measured thrust";
+	c.xlabel = "measured supply power (W)";
+	c.xmin = 0;
+	c.xmax = top;
+	c.height_px = 720;
+	c.npanels = 2;
+	c.panel[0].ylabel = "predicted supply power (W)";
+	c.panel[0].ymin = 0;
+	c.panel[0].ymax = top;
+	c.panel[0].series[c.panel[0].nseries++] = series("other motors (left out of the fit)", xa, ya, na, PLOT_MARKERS, 8);
+	if (nb)
+		c.panel[0].series[c.panel[0].nseries++] = series(mine, xb, yb, nb, PLOT_MARKERS, 1);
+	c.panel[0].series[c.panel[0].nseries++] = series("predicted = measured", dx, dx, 2, PLOT_DASHED, 0);
+	c.panel[1].ylabel = "predicted / measured - 1 (%)";
+	c.panel[1].series[c.panel[1].nseries++] = series(NULL, xa, ea, na, PLOT_MARKERS, 8);
+	if (nb)
+		c.panel[1].series[c.panel[1].nseries++] = series(NULL, xb, eb, nb, PLOT_MARKERS, 1);
+	c.panel[1].series[c.panel[1].nseries++] = series(NULL, dx, zero, 2, PLOT_DASHED, 0);
+	enum rs_status st = write_chart(o, "stand-power", &c, err);
+	free(buf);
+	return st;
+}
+
 static enum rs_status plot_compare(const struct buildreport *r, const struct out_dir *o, struct rs_error *err)
 {
 	struct plot_chart c;
@@ -990,20 +1078,30 @@ static const char *planet_key(const struct planet_part *pp)
 
 static void section_card(struct doc *d, const struct buildreport *r)
 {
-	const char *head[1 + BUILDREPORT_MAX_PLANETS + 1];
-	char align[BUILDREPORT_MAX_PLANETS + 3];
-	char cells[BUILDREPORT_MAX_PLANETS + 2][160];
-	const char *cp[BUILDREPORT_MAX_PLANETS + 2];
-	int nc = r->np + 2;
+	const char *head[1 + BUILDREPORT_MAX_PLANETS + 2];
+	char align[BUILDREPORT_MAX_PLANETS + 4];
+	char cells[BUILDREPORT_MAX_PLANETS + 3][160];
+	const char *cp[BUILDREPORT_MAX_PLANETS + 3];
+	int nc = r->np + 3;
+	char band_power[80] = "", band_time[80] = "", band_thrust[80] = "";
 	head[0] = "quantity";
 	head[1] = "unit";
 	for (int i = 0; i < r->np; i++)
 		head[2 + i] = r->p[i].label;
+	head[2 + r->np] = "measured accuracy";
 	memset(align, 0, sizeof align);
 	align[0] = 'l';
 	align[1] = 'l';
 	for (int i = 0; i < r->np; i++)
 		align[2 + i] = 'r';
+	align[2 + r->np] = 'l';
+	if (r->acc.known) {
+		accuracy_band(r->acc.power_mean, r->acc.power_rms, band_power, sizeof band_power);
+		/* flight time scales as 1 / power: -e / (1 + e) */
+		accuracy_band(-r->acc.power_mean / (1 + r->acc.power_mean),
+			      r->acc.power_rms / (1 + r->acc.power_mean), band_time, sizeof band_time);
+		accuracy_band(r->acc.thrust_mean, r->acc.thrust_rms, band_thrust, sizeof band_thrust);
+	}
 	for (int i = 0; i < nc; i++)
 		cp[i] = cells[i];
 	doc_h(d, 2, "summary", "Summary");
@@ -1011,7 +1109,7 @@ static void section_card(struct doc *d, const struct buildreport *r)
 		if (!r->p[i].pt.can_hover)
 			doc_p(d, "alert", "%s: %s.", r->p[i].label, r->p[i].pt.hover_reason);
 	doc_table(d, "card", align, head);
-#define CARD(label, unit, fmt, expr)                                                       \
+#define CARDA(label, unit, fmt, expr, band)                                                \
 	do {                                                                               \
 		snprintf(cells[0], sizeof cells[0], "%s", label);                          \
 		snprintf(cells[1], sizeof cells[1], "%s", unit);                           \
@@ -1020,25 +1118,28 @@ static void section_card(struct doc *d, const struct buildreport *r)
 			(void)pp;                                                          \
 			report_number(cells[2 + i_], sizeof cells[2 + i_], fmt, (expr));             \
 		}                                                                          \
+		snprintf(cells[2 + r->np], sizeof cells[2 + r->np], "%s", band);          \
 		doc_row(d, align, cp);                                                     \
 	} while (0)
+#define CARD(label, unit, fmt, expr) CARDA(label, unit, fmt, expr, "")
 #define HOV(x) (pp->pt.can_hover ? (x) : (double)NAN)
 #define TRIMV(tc, field) ((tc).trim.trimmed ? (tc).trim.field : (double)NAN)
 	CARD("all-up mass", "kg", "%.3f", pp->pt.mass.total_kg);
 	CARD("thrust-to-weight", "", "%.2f", pp->pt.thrust_to_weight);
 	CARD("hover throttle", "%", "%.1f", HOV(100 * pp->pt.hover.throttle));
 	CARD("hover speed", "rpm", "%.0f", HOV(pp->pt.hover.rpm));
-	CARD("hover electric power (all)", "W", "%.1f", HOV(pp->pt.hover_bus.power_w));
-	CARD("hover battery current", "A", "%.2f", HOV(pp->pt.hover_bus.current_a));
-	CARD("full-throttle thrust per rotor", "N", "%.3f", pp->pt.max.thrust_N);
+	CARDA("hover electric power (all)", "W", "%.1f", HOV(pp->pt.hover_bus.power_w), band_power);
+	CARDA("hover battery current", "A", "%.2f", HOV(pp->pt.hover_bus.current_a), band_power);
+	CARDA("full-throttle thrust per rotor", "N", "%.3f", pp->pt.max.thrust_N, band_thrust);
 	CARD("full-throttle battery current", "A", "%.2f", pp->pt.max_bus.current_a);
 	CARD("full-throttle electric power", "W", "%.1f", pp->pt.max_bus.power_w);
-	CARD("flight time, hover", "min", "%.1f", pp->pt.flight_time_hover_s / 60);
-	CARD("flight time, mixed", "min", "%.1f", pp->pt.flight_time_mixed_s / 60);
+	CARDA("flight time, hover", "min", "%.1f", pp->pt.flight_time_hover_s / 60, band_time);
+	CARDA("flight time, mixed", "min", "%.1f", pp->pt.flight_time_mixed_s / 60, band_time);
 	CARD("maximum tilt (static)", "deg", "%.1f", TRIMV(pp->pt.trims.max_tilt, tilt_deg));
 	CARD("maximum climb rate", "m/s", "%.2f", TRIMV(pp->pt.trims.max_climb, climb_mps));
 	CARD("maximum level speed", "m/s", "%.2f", TRIMV(pp->pt.trims.max_speed, speed_mps));
 #undef CARD
+#undef CARDA
 	int nmax = 0;
 	for (int i = 0; i < r->np; i++)
 		if (r->p[i].nout > nmax)
@@ -1051,6 +1152,7 @@ static void section_card(struct doc *d, const struct buildreport *r)
 			snprintf(cells[2 + i], sizeof cells[2 + i], "%s",
 				 k >= r->p[i].nout ? "-" : ro->ran ? ro->res.verdict : "simulation failed");
 		}
+		cells[2 + r->np][0] = '\0';
 		doc_row(d, align, cp);
 	}
 	doc_table_end(d);
@@ -1143,7 +1245,7 @@ static void section_point_tables(struct doc *d, const struct buildreport *r)
 	const char *cp[2 + REPORT_MAX_PLANETS];
 	for (int i = 0; i < r->np; i++)
 		res[i] = r->p[i].pt;
-	struct report_point rp = {&r->d, res, r->np, NULL, NULL};
+	struct report_point rp = {&r->d, res, r->np, NULL, NULL, NULL};
 	memset(tb, 0, sizeof tb);
 	int nt = report_point_tables(&rp, tb);
 	memset(align, 0, sizeof align);
@@ -1369,28 +1471,44 @@ static void section_models(struct doc *d, const struct buildreport *r)
 		doc_item(d, "The measurements of this propeller could not be read: %s", r->meas_error);
 	else
 		doc_item(d, "No measurement of this propeller is shipped: its accuracy is that of the model overall.");
-	doc_item(d, "Motor: Kv, winding resistance and no-load current growing with the square root of speed, the ESC as a "
-		    "resistance and an average-voltage switch (doc/components.md).");
-	if (r->have_vm)
-		doc_item(d, "Motor and ESC model against %zu maker test tables (%zu rows): current RMS %.1f %% (mean "
-			    "%+.1f %%), power RMS %.1f %% (mean %+.1f %%): on average the model draws %s than the bench "
-			    "measured%s.",
-			 r->vm_nmotors, r->vm.n, 100 * r->vm.current_rms, 100 * r->vm.current_mean, 100 * r->vm.power_rms,
-			 100 * r->vm.power_mean, r->vm.power_mean < 0 ? "less" : "more",
-			 r->vm.power_mean < 0 ? " (ESC losses, hot winding resistance, iron losses above the no-load figure: "
-						"README)" : "");
-	else if (r->vm_error[0])
-		doc_item(d, "The motor model's accuracy could not be computed: %s", r->vm_error);
+	doc_item(d, "Motor and ESC: Kv, winding resistance in operation (%.2f x the catalogue figure), no-load current "
+		    "growing with the square root of speed; the ESC as a resistance, freewheeling through the MOSFET body "
+		    "diodes (%.1f V) and PWM ripple losses (G %.3f S); the constants are global, fitted on the maker test "
+		    "stands (doc/components.md).",
+		 MOTOR_R_FACTOR, ESC_DIODE_V, ESC_PWM_G_S);
+	if (r->have_vs) {
+		doc_item(d, "The whole drive (propeller, motor and ESC, from the database entries alone) against %zu rows of "
+			    "%zu maker test tables, leave-one-out (each motor's table left out of the fit of the constants, "
+			    "each propeller out of its family's): supply power at the measured thrust RMS %.1f %% (mean "
+			    "%+.1f %%); thrust at full throttle RMS %.1f %% (mean %+.1f %%); thrust at the measured throttle "
+			    "RMS %.1f %%; the propeller alone at the measured rpm: thrust RMS %.1f %% (mean %+.1f %%), torque "
+			    "RMS %.1f %%; motor and ESC alone: supply current RMS %.1f %% (mean %+.1f %%).",
+			 r->vs_rows, r->vs_tables, 100 * r->vs_loo.power_at_thrust.rms, 100 * r->vs_loo.power_at_thrust.mean,
+			 100 * r->vs_loo.thrust_at_full_throttle.rms, 100 * r->vs_loo.thrust_at_full_throttle.mean,
+			 100 * r->vs_loo.thrust_at_throttle.rms, 100 * r->vs_loo.prop_thrust.rms,
+			 100 * r->vs_loo.prop_thrust.mean, 100 * r->vs_loo.prop_torque.rms,
+			 100 * r->vs_loo.motor_current.rms, 100 * r->vs_loo.motor_current.mean);
+		if (r->vs_loo.unreachable)
+			doc_item(d, "%zu stand rows ask for more thrust than the model reaches at their supply voltage and are "
+				    "left out of the power figure.",
+				 r->vs_loo.unreachable);
+	} else if (r->vs_error[0]) {
+		doc_item(d, "The drive's accuracy against the test stands could not be computed: %s", r->vs_error);
+	} else {
+		doc_item(d, "No maker test table is shipped with this database: the drive's accuracy is not known here.");
+	}
+	if (r->have_vs_row)
+		doc_item(d, "This motor (%s) on its own table, %zu rows, leave-one-out: supply power at the measured thrust "
+			    "RMS %.1f %% (mean %+.1f %%), motor and ESC supply current RMS %.1f %% (mean %+.1f %%).",
+			 r->vs_row.motor_id, r->vs_row.loo.motor_current.n, 100 * r->vs_row.loo.power_at_thrust.rms,
+			 100 * r->vs_row.loo.power_at_thrust.mean, 100 * r->vs_row.loo.motor_current.rms,
+			 100 * r->vs_row.loo.motor_current.mean);
 	else
-		doc_item(d, "No maker test table is shipped with this motor database: the motor model's accuracy is not "
-			    "known here.");
-	if (r->have_motor_row)
-		doc_item(d, "This motor (%s) against its own table, %zu rows: current RMS %.1f %%, power RMS %.1f %% (mean "
-			    "%+.1f %%).",
-			 r->motor_row.id, r->motor_row.s.n, 100 * r->motor_row.s.current_rms, 100 * r->motor_row.s.power_rms,
-			 100 * r->motor_row.s.power_mean);
+		doc_item(d, "No maker test table of this motor is shipped: its accuracy is that of the drive model overall.");
+	if (r->acc.known)
+		doc_item(d, "The accuracy column of the summary is the shipped band (%s).", r->acc.source);
 	else
-		doc_item(d, "No maker test table of this motor is shipped.");
+		doc_item(d, "This data folder ships no accuracy band (%s): the summary claims none.", ACCURACY_FILE);
 	doc_item(d, "Battery: LiPo open-circuit voltage against charge, internal resistance from the datasheet or the cell "
 		    "rule, the discharge integrated to the usable fraction (%.0f %%).",
 		 100 * r->d.usable_fraction);
@@ -1518,6 +1636,16 @@ static enum rs_status write_card_json(const struct buildreport *r, const char *d
 			cJSON_AddItemToArray(ro, o);
 		}
 	}
+	if (arr && r->acc.known) {
+		cJSON *a = cJSON_AddObjectToObject(root, "accuracy");
+		if (a) {
+			rs_json_num(a, "power_rms", r->acc.power_rms);
+			rs_json_num(a, "power_mean", r->acc.power_mean);
+			rs_json_num(a, "full_throttle_thrust_rms", r->acc.thrust_rms);
+			rs_json_num(a, "full_throttle_thrust_mean", r->acc.thrust_mean);
+			cJSON_AddStringToObject(a, "source", r->acc.source);
+		}
+	}
 	snprintf(path, sizeof path, "%s/card.json", dir);
 	text = arr ? cJSON_Print(root) : NULL;
 	if (!text)
@@ -1595,6 +1723,15 @@ static enum rs_status write_one(const struct buildreport *r, const char *dir, st
 		goto done;
 	section_warnings(&d, r);
 	section_models(&d, r);
+	if (r->have_vs && r->vs_npoints) {
+		if ((st = plot_stand(r, &o, err)) != RS_OK)
+			goto done;
+		doc_figure(&d, "stand-power",
+			   "The whole drive against the maker test stands: the supply power the model needs for each "
+			   "row's measured thrust at the row's supply voltage, against the measured power; each "
+			   "prediction made with the constants fitted without that row's motor table and propeller "
+			   "(leave-one-out). The dashed line is a perfect prediction.");
+	}
 	section_point_tables(&d, r);
 	doc_h(&d, 2, "reproduce", "Reproduce");
 	if (r->cmdline[0]) {

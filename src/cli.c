@@ -37,6 +37,7 @@
 #include "units.h"
 #include "validate_motor.h"
 #include "validate_prop.h"
+#include "validate_stand.h"
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 #ifndef RS_VERSION
@@ -1349,7 +1350,23 @@ static cJSON *op_json(const struct rotor_op *op, const struct bus_op *bus)
 	return h;
 }
 
-static cJSON *point_json(const struct design *d, const struct point_result *r)
+/* The drive model's measured band (accuracy.h), or null when none is shipped. */
+static void accuracy_json(cJSON *j, const struct rs_accuracy *a)
+{
+	if (!a || !a->known) {
+		cJSON_AddNullToObject(j, "accuracy");
+		return;
+	}
+	cJSON *o = cJSON_AddObjectToObject(j, "accuracy");
+	rs_json_num(o, "power_rms", a->power_rms);
+	rs_json_num(o, "power_mean", a->power_mean);
+	rs_json_num(o, "full_throttle_thrust_rms", a->thrust_rms);
+	rs_json_num(o, "full_throttle_thrust_mean", a->thrust_mean);
+	cJSON_AddStringToObject(o, "source", a->source);
+}
+
+static cJSON *point_json(const struct design *d, const struct point_result *r,
+			 const struct rs_accuracy *acc)
 {
 	cJSON *j = cJSON_CreateObject();
 	cJSON_AddStringToObject(j, "planet", r->planet);
@@ -1418,6 +1435,7 @@ static cJSON *point_json(const struct design *d, const struct point_result *r)
 		rs_json_num(o, "power_increase", c->power_increase);
 		cJSON_AddItemToArray(ro, o);
 	}
+	accuracy_json(j, acc);
 	cJSON *w = cJSON_AddArrayToObject(j, "warnings");
 	for (int i = 0; i < r->nwarnings; i++)
 		cJSON_AddItemToArray(w, cJSON_CreateString(r->warnings[i]));
@@ -1476,16 +1494,16 @@ static int cmd_point(int argc, char **argv, const struct globals *g)
 		rc = CLI_FAIL;
 		goto done;
 	}
-	struct report_point rp = {&d, res, np, opt(&o, "name"), g->cmdline};
+	struct report_point rp = {&d, res, np, opt(&o, "name"), g->cmdline, rs_db_accuracy(db)};
 	if (flag(&o, "json")) {
 		if (np == 1) {
-			root = point_json(&d, &res[0]);
+			root = point_json(&d, &res[0], rs_db_accuracy(db));
 		} else {
 			root = cJSON_CreateObject();
 			cJSON *arr = cJSON_AddArrayToObject(root, "planets");
 			for (int i = 0; i < np; i++) {
 				d.planet = planets[i];
-				cJSON_AddItemToArray(arr, point_json(&d, &res[i]));
+				cJSON_AddItemToArray(arr, point_json(&d, &res[i], rs_db_accuracy(db)));
 			}
 		}
 		json_print(out.f, root);
@@ -2423,12 +2441,20 @@ static int cmd_check(int argc, char **argv, const struct globals *g)
 /* ---- rotorsizer validate ------------------------------------------------- */
 
 static const char validate_help[] =
-	"usage: rotorsizer validate props|motors [--json]\n"
-	"The propeller model against every shipped UIUC measurement (static and\n"
-	"advance ratio), with a momentum-theory baseline; or the motor model against\n"
-	"the KDE maker test tables. Per item and overall RMS and mean signed errors.\n";
+	"usage: rotorsizer validate props|motors|stand [--json]\n"
+	"       rotorsizer validate stand --write FILE\n"
+	"props:  the propeller model against every shipped UIUC measurement (static\n"
+	"        and advance ratio), with a momentum-theory baseline;\n"
+	"motors: the motor and ESC model against the KDE maker test tables;\n"
+	"stand:  the whole drive (propeller, motor, ESC) against every row of the maker\n"
+	"        test tables, end to end from the database entries: (a) at the measured\n"
+	"        throttle, (b) at the measured thrust, (c) the propeller alone, (d) the\n"
+	"        motor and ESC alone; with the fit of the drive's global constants and\n"
+	"        leave-one-out figures. --write FILE writes the error band the program\n"
+	"        shows next to its figures (shipped as data/" ACCURACY_FILE ").\n"
+	"Per item and overall RMS and mean signed errors.\n";
 
-static const struct optdef validate_opts[] = {{"help", false}, {"json", false}, {NULL, false}};
+static const struct optdef validate_opts[] = {{"help", false}, {"json", false}, {"write", true}, {NULL, false}};
 
 static int cmd_validate(int argc, char **argv, const struct globals *g)
 {
@@ -2440,8 +2466,13 @@ static int cmd_validate(int argc, char **argv, const struct globals *g)
 		fputs(validate_help, stdout);
 		return CLI_OK;
 	}
-	if (o.npos != 1 || (strcmp(o.pos[0], "props") != 0 && strcmp(o.pos[0], "motors") != 0))
-		return usage_error("validate: expected 'validate props' or 'validate motors'");
+	if (o.npos != 1 || (strcmp(o.pos[0], "props") != 0 && strcmp(o.pos[0], "motors") != 0 &&
+			    strcmp(o.pos[0], "stand") != 0))
+		return usage_error("validate: expected 'validate props', 'validate motors' or 'validate stand'");
+	if (opt(&o, "write") && (strcmp(o.pos[0], "stand") != 0 || flag(&o, "json")))
+		return usage_error("validate: --write goes with 'validate stand' alone");
+	if (opt(&o, "write") && !opt(&o, "write")[0])
+		return usage_error("validate: --write needs a file name");
 	struct rs_db *db = open_db(g, &rc);
 	if (!db)
 		return rc;
@@ -2457,6 +2488,10 @@ static int cmd_validate(int argc, char **argv, const struct globals *g)
 	if (strcmp(o.pos[0], "props") == 0) {
 		const struct prop *p = rs_db_props(db, &n);
 		st = validate_prop_run(p, n, rs_db_data_dir(db), flag(&o, "json"), out.f, &err);
+	} else if (strcmp(o.pos[0], "stand") == 0 && opt(&o, "write")) {
+		st = vstand_write_accuracy_file(db, opt(&o, "write"), &err);
+	} else if (strcmp(o.pos[0], "stand") == 0) {
+		st = vstand_run(db, flag(&o, "json"), out.f, &err);
 	} else {
 		const struct motor *m = rs_db_motors(db, &n);
 		st = validate_motor_run(m, n, rs_db_data_dir(db), flag(&o, "json"), out.f, &err);
@@ -3062,13 +3097,25 @@ static int cmd_select(int argc, char **argv, const struct globals *g)
 		goto done;
 	}
 	cJSON *arr = NULL;
+	const struct rs_accuracy *acc = rs_db_accuracy(db);
 	if (flag(&o, "json")) {
 		root = cJSON_CreateObject();
+		accuracy_json(root, acc);
 		arr = cJSON_AddArrayToObject(root, "builds");
 	} else {
 		fprintf(out.f, "%llu candidates, %llu pass (payload %.3f kg on %s, %.1f s)\n",
 			(unsigned long long)sweep_stats(w)->size, (unsigned long long)sweep_stats(w)->passed, payload,
 			s.planets[0]->id, sweep_stats(w)->seconds);
+		if (acc->known) {
+			char p[64], t[64], ft[64];
+			double e = acc->power_mean;
+			accuracy_band(e, acc->power_rms, p, sizeof p);
+			accuracy_band(-e / (1 + e), acc->power_rms / (1 + e), ft, sizeof ft);
+			accuracy_band(acc->thrust_mean, acc->thrust_rms, t, sizeof t);
+			fprintf(out.f, "drive model against test stands (%s): hover power and current %s, flight "
+				       "times %s, full-throttle thrust %s\n",
+				acc->source, p, ft, t);
+		}
 		fprintf(out.f, "%-4s %-7s %-22s %-14s %-26s %-5s %8s %5s %6s %8s %8s %8s %6s %6s %s\n", "rank", "frame",
 			"motor", "prop", "battery", "pack", "auw_kg", "T/W", "thr_%", "hover_W", "ft_min", "mixed", "tilt", "climb",
 			"rotor-out");

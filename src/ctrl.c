@@ -240,18 +240,26 @@ double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axi
 
 /* ---- gains -------------------------------------------------------------- */
 
+/* The bus at the hover speeds: the drive losses depend a little on the bus
+ * voltage, so a few fixed-point passes (as the trim's, trim.c). */
 static double hover_bus_voltage(const struct dyn_model *m, const double *omega)
 {
-	double P = m->avionics_w;
-	for (int i = 0; i < m->veh->n; i++) {
-		if (m->failed[i])
-			continue;
-		struct proptab_out po;
-		proptab_eval(m->tab, omega[i], 0, &po);
-		P += drive_power(m->motor, &m->esc, battery_pack_ocv(m->pack, DESIGN_SOC_NOMINAL), omega[i],
-				 po.torque_Nm, NULL, NULL, NULL);
+	double v_oc = battery_pack_ocv(m->pack, DESIGN_SOC_NOMINAL), v = v_oc;
+	for (int it = 0; it < 30; it++) {
+		double v_prev = v;
+		double P = m->avionics_w;
+		for (int i = 0; i < m->veh->n; i++) {
+			if (m->failed[i])
+				continue;
+			struct proptab_out po;
+			proptab_eval(m->tab, omega[i], 0, &po);
+			P += drive_power(m->motor, &m->esc, v, omega[i], po.torque_Nm, NULL, NULL, NULL);
+		}
+		v = bus_voltage(v_oc, m->pack->r_ohm, P);
+		if (fabs(v - v_prev) <= 1e-15 * v_oc && it > 0)
+			break;
 	}
-	return bus_voltage(battery_pack_ocv(m->pack, DESIGN_SOC_NOMINAL), m->pack->r_ohm, P);
+	return v;
 }
 
 void ctrl_gain_rule(const struct dyn_model *m, const double *hover_omega, double dt,

@@ -28,6 +28,7 @@ struct rs_db {
 	char f_frames[PATH_MAX + 32];
 	struct frame_layout *layouts;
 	size_t nlayouts;
+	struct rs_accuracy accuracy;
 };
 
 static int file_exists(const char *p)
@@ -128,6 +129,10 @@ struct rs_db *rs_db_open(const struct rs_db_paths *paths, struct rs_error *err)
 		goto fail;
 	if (!(db->batteries = battery_load(db->f_batteries, &db->nbatteries, err)))
 		goto fail;
+	char acc[PATH_MAX + 64];
+	snprintf(acc, sizeof acc, "%s/%s", db->data_dir, ACCURACY_FILE);
+	if (accuracy_load(acc, &db->accuracy, err) != RS_OK)
+		goto fail;
 	return db;
 fail:
 	rs_db_close(db);
@@ -147,6 +152,7 @@ void rs_db_close(struct rs_db *db)
 }
 
 const char *rs_db_data_dir(const struct rs_db *db) { return db->data_dir; }
+const struct rs_accuracy *rs_db_accuracy(const struct rs_db *db) { return &db->accuracy; }
 const char *rs_db_airfoil_dir(const struct rs_db *db) { return db->airfoil_dir; }
 
 const char *rs_db_file(const struct rs_db *db, const char *which)

@@ -14,6 +14,7 @@
 
 #include <stddef.h>
 
+#include "accuracy.h"
 #include "battery.h"
 #include "error.h"
 #include "frame.h"
@@ -41,6 +42,9 @@ void rs_db_close(struct rs_db *db);
 const char *rs_db_default_dir(char *buf, size_t n);
 
 const char *rs_db_data_dir(const struct rs_db *db);
+/* The drive model's measured error band (accuracy.h; known = false when the
+ * data folder ships none). */
+const struct rs_accuracy *rs_db_accuracy(const struct rs_db *db);
 const char *rs_db_airfoil_dir(const struct rs_db *db);
 const char *rs_db_file(const struct rs_db *db, const char *which); /* "motors", "props", ... */
 

@@ -36,9 +36,28 @@ static struct report_row *add(struct report_table *t, const char *label, const c
 		}                                               \
 	} while (0)
 
+/* The band of the last row added (accuracy.h): power, flight time (which
+ * errs as 1 / power) or full-throttle thrust. */
+enum band { BAND_POWER, BAND_TIME, BAND_THRUST };
+
+static void note(struct report_table *t, const struct rs_accuracy *a, enum band b)
+{
+	if (!a || !a->known || t->n == 0)
+		return;
+	struct report_row *r = &t->rows[t->n - 1];
+	double e = a->power_mean;
+	if (b == BAND_POWER)
+		accuracy_band(a->power_mean, a->power_rms, r->note, sizeof r->note);
+	else if (b == BAND_TIME)
+		accuracy_band(-e / (1 + e), a->power_rms / (1 + e), r->note, sizeof r->note);
+	else
+		accuracy_band(a->thrust_mean, a->thrust_rms, r->note, sizeof r->note);
+}
+
 int report_point_tables(const struct report_point *rp, struct report_table *tb)
 {
 	const struct design *d = rp->design;
+	const struct rs_accuracy *acc = rp->accuracy;
 	int nt = 0;
 	struct report_table *t = &tb[nt++];
 	t->title = "Mass budget";
@@ -62,9 +81,11 @@ int report_point_tables(const struct report_point *rp, struct report_table *tb)
 	ROW(t, "motor current", "A", "%.2f", pr->can_hover ? pr->hover.motor_current_a : (double)NAN);
 	ROW(t, "motor voltage", "V", "%.2f", pr->can_hover ? pr->hover.motor_voltage_v : (double)NAN);
 	ROW(t, "battery current", "A", "%.2f", pr->can_hover ? pr->hover_bus.current_a : (double)NAN);
+	note(t, acc, BAND_POWER);
 	ROW(t, "battery voltage", "V", "%.2f", pr->can_hover ? pr->hover_bus.v_bus : (double)NAN);
 	ROW(t, "battery load", "C", "%.2f", pr->can_hover ? pr->hover_bus.c_rate : (double)NAN);
 	ROW(t, "electric power (all)", "W", "%.1f", pr->can_hover ? pr->hover_bus.power_w : (double)NAN);
+	note(t, acc, BAND_POWER);
 	ROW(t, "shaft power (all)", "W", "%.1f", pr->can_hover ? d->rotors * pr->hover.shaft_power_w : (double)NAN);
 	ROW(t, "motor efficiency", "%", "%.1f", pr->can_hover ? 100 * pr->hover.motor_efficiency : (double)NAN);
 	ROW(t, "ESC efficiency", "%", "%.1f", pr->can_hover ? 100 * pr->hover.esc_efficiency : (double)NAN);
@@ -77,6 +98,7 @@ int report_point_tables(const struct report_point *rp, struct report_table *tb)
 	t = &tb[nt++];
 	t->title = "Full throttle (static, at 50 % charge)";
 	ROW(t, "thrust per rotor", "N", "%.3f", pr->max.thrust_N);
+	note(t, acc, BAND_THRUST);
 	ROW(t, "thrust-to-weight", "", "%.2f", pr->thrust_to_weight);
 	ROW(t, "speed", "rpm", "%.0f", pr->max.rpm);
 	ROW(t, "motor current", "A", "%.2f", pr->max.motor_current_a);
@@ -95,7 +117,9 @@ int report_point_tables(const struct report_point *rp, struct report_table *tb)
 	ROW(t, "energy (nominal)", "Wh", "%.1f", pr->pack.energy_Wh);
 	ROW(t, "pack resistance", "mOhm", "%.1f", 1000 * pr->pack.r_ohm);
 	ROW(t, "flight time, hover", "min", "%.1f", pr->flight_time_hover_s / 60);
+	note(t, acc, BAND_TIME);
 	ROW(t, "flight time, mixed", "min", "%.1f", pr->flight_time_mixed_s / 60);
+	note(t, acc, BAND_TIME);
 	ROW(t, "hover throttle at end", "%", "%.1f", 100 * pr->hover_throttle_end);
 	ROW(t, "max payload at 80 % throttle", "kg", "%.3f", pr->max_payload_kg);
 
@@ -148,6 +172,15 @@ static void header_line(FILE *f, const struct report_point *rp, bool md)
 			md ? "\n**Atmosphere:** " : "", r->planet, d->altitude_m, r->atm.T_K, r->atm.p_Pa,
 			r->atm.rho_kg_per_m3, r->atm.a_mps, r->atm.g_mps2);
 	}
+	const struct rs_accuracy *a = rp->accuracy;
+	if (a && a->known) {
+		char p[64], t[64];
+		accuracy_band(a->power_mean, a->power_rms, p, sizeof p);
+		accuracy_band(a->thrust_mean, a->thrust_rms, t, sizeof t);
+		fprintf(f, "%sdrive model against %zu test-stand rows of %zu motors (leave-one-out): "
+			   "power at a thrust %s, full-throttle thrust %s\n",
+			md ? "\n**Measured accuracy:** " : "accuracy: ", a->rows, a->tables, p, t);
+	}
 }
 
 static void comparison(FILE *f, const struct report_point *rp, bool md)
@@ -173,13 +206,20 @@ static void print_tables(FILE *f, const struct report_point *rp, bool md)
 	char cell[64];
 	for (int k = 0; k < nt; k++) {
 		const struct report_table *t = &tb[k];
+		bool notes = false;
+		for (int j = 0; j < t->n; j++)
+			notes |= t->rows[j].note[0] != '\0';
 		if (md) {
 			fprintf(f, "\n## %s\n\n| quantity | unit |", t->title);
 			for (int i = 0; i < rp->n; i++)
 				fprintf(f, " %s |", rp->res[i].planet);
+			if (notes)
+				fprintf(f, " measured accuracy |");
 			fprintf(f, "\n|---|---|");
 			for (int i = 0; i < rp->n; i++)
 				fprintf(f, "---:|");
+			if (notes)
+				fprintf(f, "---|");
 			fputc('\n', f);
 		} else {
 			fprintf(f, "\n%s\n", t->title);
@@ -200,6 +240,10 @@ static void print_tables(FILE *f, const struct report_point *rp, bool md)
 				report_cell(cell, sizeof cell, r, i);
 				fprintf(f, md ? " %s |" : " %12s", cell);
 			}
+			if (md && notes)
+				fprintf(f, " %s |", r->note[0] ? r->note : "");
+			else if (r->note[0])
+				fprintf(f, "   (test stands: %s)", r->note);
 			fputc('\n', f);
 		}
 	}

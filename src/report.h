@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 
+#include "accuracy.h"
 #include "error.h"
 #include "point.h"
 
@@ -15,6 +16,7 @@ struct report_point {
 	int n;
 	const char *name;                  /* mission name, may be NULL */
 	const char *cmdline;               /* the command that made it */
+	const struct rs_accuracy *accuracy; /* the drive's measured band, NULL: none shown */
 };
 
 /* The tables of a point analysis (mass budget, hover, full throttle,
@@ -29,6 +31,7 @@ struct report_row {
 	const char *unit;
 	const char *fmt;
 	double v[REPORT_MAX_PLANETS];
+	char note[64];                     /* the measured accuracy of the figure, "" when none */
 };
 struct report_table {
 	const char *title;

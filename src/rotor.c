@@ -9,6 +9,9 @@
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 #define ROTOR_RPM_MIN 1.0 /* below this a rotor counts as stopped */
+/* A throttle this close above 1 is full throttle: the speed solves are
+ * converged to about 1e-12, and the duty inverts them. */
+#define THROTTLE_TOL 1e-9
 
 struct speed_ctx {
 	const struct rotor *r;
@@ -154,7 +157,7 @@ enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *
 	if (st != RS_OK)
 		return st;
 	double t = throttle_for_speed(r, atm, v_bus, omega, v_axial);
-	if (t > 1.0) {
+	if (t > 1.0 + THROTTLE_TOL) {
 		struct rotor_op full;
 		if (rotor_at_throttle(r, atm, v_bus, 1.0, v_axial, &full, err) != RS_OK)
 			return RS_ESOLVE;
@@ -162,7 +165,7 @@ enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *
 				    "%.3g N per rotor needed, %.3g N at full throttle on %.2f V",
 				    thrust_N, full.thrust_N, v_bus);
 	}
-	fill_op(r, atm, v_bus, t, omega, v_axial, out);
+	fill_op(r, atm, v_bus, fmin(t, 1.0), omega, v_axial, out);
 	return RS_OK;
 }
 
@@ -175,7 +178,7 @@ enum rs_status rotor_at_rpm(const struct rotor *r, const struct atmosphere *atm,
 				    "rotor: rpm %g or bus voltage %g V out of range", rpm, v_bus);
 	double omega = rpm / RPM_PER_RAD_S;
 	double t = throttle_for_speed(r, atm, v_bus, omega, v_axial);
-	if (t > 1.0) {
+	if (t > 1.0 + THROTTLE_TOL) {
 		struct rotor_op full;
 		if (rotor_at_throttle(r, atm, v_bus, 1.0, v_axial, &full, err) != RS_OK)
 			return RS_ESOLVE;
@@ -183,7 +186,7 @@ enum rs_status rotor_at_rpm(const struct rotor *r, const struct atmosphere *atm,
 				    "%.0f rpm needs more than full throttle: %.0f rpm at full throttle on %.2f V",
 				    rpm, full.rpm, v_bus);
 	}
-	fill_op(r, atm, v_bus, t, omega, v_axial, out);
+	fill_op(r, atm, v_bus, fmin(t, 1.0), omega, v_axial, out);
 	return RS_OK;
 }
 
@@ -243,11 +246,11 @@ static enum rs_status thrust_load(double v, void *vctx, struct rotor_op *op, dou
 {
 	const struct bus_ctx *c = vctx;
 	double t = throttle_for_speed(c->r, c->atm, v, c->omega, c->v_axial);
-	if (t > 1.0)
+	if (t > 1.0 + THROTTLE_TOL)
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
 				    "%.3g N per rotor needs more than full throttle on the sagging bus (%.2f V)",
 				    c->thrust_N, v);
-	fill_op(c->r, c->atm, v, t, c->omega, c->v_axial, op);
+	fill_op(c->r, c->atm, v, fmin(t, 1.0), c->omega, c->v_axial, op);
 	*current = c->n * op->bus_current_a + c->avionics_w / v;
 	return RS_OK;
 }

@@ -411,10 +411,12 @@ static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c
 	/* bus: V^2 - V_oc V + R P(V) = 0; the drive losses depend on V a little,
 	 * so a few fixed-point passes (each contracts by the relative sag) */
 	double v_bus = tv->v_oc;
-	for (int it = 0; it < 4; it++) {
+	for (int it = 0; it < 30; it++) {
 		double disc = tv->v_oc * tv->v_oc - 4 * tv->pack_r_ohm * P;
-		v_bus = disc > 0 ? 0.5 * (tv->v_oc + sqrt(disc)) : 0;
-		if (!(v_bus > 0))
+		double vn = disc > 0 ? 0.5 * (tv->v_oc + sqrt(disc)) : 0;
+		bool done = fabs(vn - v_bus) <= 1e-15 * tv->v_oc;
+		v_bus = vn;
+		if (!(v_bus > 0) || (done && it > 0))
 			break;
 		P = tv->avionics_w;
 		for (int i = 0; i < v->n; i++)

@@ -7,17 +7,27 @@
 #include <string.h>
 
 #include "csvdb.h"
+#include "drive.h"
 #include "esc.h"
 #include "root.h"
 
 void validate_motor_defaults(struct validate_motor_opts *o)
 {
-	struct esc e;
-	esc_of_rating(VALIDATE_MOTOR_ESC_RATING_A, &e);
 	o->i0_exponent = MOTOR_I0_EXPONENT;
+	o->r_factor = MOTOR_R_FACTOR;
 	o->skip_pi_mismatch = false;
 	o->min_torque_Nm = 0;
-	o->r_esc_ohm = e.r_ohm;
+	esc_of_rating(VALIDATE_MOTOR_ESC_RATING_A, &o->esc);
+	o->duty0 = VALIDATE_MOTOR_ESC_DUTY0;
+}
+
+void validate_motor_ideal(struct validate_motor_opts *o)
+{
+	validate_motor_defaults(o);
+	o->r_factor = 1;
+	o->esc.diode_v = 0;
+	o->esc.pwm_g_s = 0;
+	o->duty0 = 0;
 }
 
 /* Running sums of relative errors. */
@@ -49,20 +59,15 @@ static void acc_stats(const struct acc *a, struct validate_motor_stats *s)
 }
 
 struct model {
-	const struct motor *m;
-	double x, r_esc, v, q;
+	struct motor m;   /* with the options' I0 rule and resistance factor */
+	const struct esc *esc;
+	double v, q;
 };
 
-static double motor_current(const struct model *c, double omega)
-{
-	return motor_i0_rule(c->m, omega, c->x) + c->q * c->m->kv_rad_per_s_per_V; /* I = I0 + Q Kv */
-}
-
-/* Input power V I_bus = (V_m + I R_esc) I at speed omega and torque q. */
+/* Supply power at speed omega and the measured torque. */
 static double input_power(const struct model *c, double omega)
 {
-	double i = motor_current(c, omega);
-	return (omega / c->m->kv_rad_per_s_per_V + i * (c->m->rm_ohm + c->r_esc)) * i;
+	return drive_power(&c->m, c->esc, c->v, omega, c->q, NULL, NULL, NULL);
 }
 
 struct invert {
@@ -76,13 +81,13 @@ static double power_residual(double omega, void *ctx)
 	return input_power(iv->c, omega) - iv->target;
 }
 
-/* omega - Kv (d V - I(omega) (R_m + R_esc)) at duty d = target. */
+/* Duty needed at omega minus the duty target (rises with omega). */
 static double throttle_residual(double omega, void *ctx)
 {
 	const struct invert *iv = ctx;
-	const struct model *c = iv->c;
-	return omega - c->m->kv_rad_per_s_per_V *
-			       (iv->target * c->v - motor_current(c, omega) * (c->m->rm_ohm + c->r_esc));
+	struct drive_op d;
+	drive_at_torque(&iv->c->m, iv->c->esc, iv->c->v, omega, iv->c->q, &d);
+	return d.duty - iv->target;
 }
 
 static double solve(root_fn f, struct invert *iv, double hi)
@@ -137,10 +142,13 @@ static enum rs_status one_motor(const struct motor *m, const char *data_dir,
 			continue;
 		}
 		double omega = rpm * 2.0 * M_PI / 60.0;
-		struct model md = {m, o->i0_exponent, o->r_esc_ohm, v, q};
+		struct model md = {*m, &o->esc, v, q};
+		md.m.i0_exponent = o->i0_exponent;
+		md.m.r_factor = o->r_factor;
 		double p_pred = input_power(&md, omega);
 		double i_pred = p_pred / v;
-		struct invert ip = {&md, pw}, it = {&md, thr / 100.0};
+		double duty = thr > 0 ? o->duty0 + (1 - o->duty0) * thr / 100.0 : 0;
+		struct invert ip = {&md, pw}, it = {&md, duty};
 		double w_p = solve(power_residual, &ip, kv * v);
 		double w_t = solve(throttle_residual, &it, kv * v);
 		/* A row the model cannot reach at all counts as -100 %. */
@@ -241,7 +249,11 @@ static enum rs_status print_json(const struct validate_motor_summary *s, FILE *o
 		goto oom;
 	cJSON_AddNumberToObject(rules, "i0_exponent", s->opts.i0_exponent);
 	cJSON_AddNumberToObject(rules, "i0_default_voltage_v", MOTOR_I0_DEFAULT_VOLTAGE_V);
-	cJSON_AddNumberToObject(rules, "r_esc_ohm", s->opts.r_esc_ohm);
+	cJSON_AddNumberToObject(rules, "r_factor", s->opts.r_factor);
+	cJSON_AddNumberToObject(rules, "r_esc_ohm", s->opts.esc.r_ohm);
+	cJSON_AddNumberToObject(rules, "diode_v", s->opts.esc.diode_v);
+	cJSON_AddNumberToObject(rules, "pwm_g_s", s->opts.esc.pwm_g_s);
+	cJSON_AddNumberToObject(rules, "esc_duty0", s->opts.duty0);
 	cJSON_AddNumberToObject(rules, "min_torque_nm", s->opts.min_torque_Nm);
 	cJSON_AddBoolToObject(rules, "skip_pi_mismatch", s->opts.skip_pi_mismatch);
 	cJSON_AddStringToObject(rules, "supply_voltage", "p_over_i_v");
@@ -270,11 +282,13 @@ static void print_table(const struct validate_motor_summary *s, FILE *out)
 {
 	fprintf(out,
 		"Motor model against the KDE test tables (supply = P/I, I0 ~ omega^%g, "
-		"I0 voltage %g V when unknown, R_esc %.2g ohm)\n"
+		"I0 voltage %g V when unknown,\nR = %g Rm, R_esc %.2g ohm, freewheel diodes %g V, "
+		"ripple loss G %g S)\n"
 		"relative errors in %% (predicted/measured - 1): current and power from measured "
-		"rpm and torque;\nrpm(P) at the measured power and torque; rpm(thr) with the "
-		"throttle command as PWM duty\n\n",
-		s->opts.i0_exponent, MOTOR_I0_DEFAULT_VOLTAGE_V, s->opts.r_esc_ohm);
+		"rpm and torque;\nrpm(P) at the measured power and torque; rpm(thr) at the duty "
+		"%g + %g x the throttle command\n\n",
+		s->opts.i0_exponent, MOTOR_I0_DEFAULT_VOLTAGE_V, s->opts.r_factor, s->opts.esc.r_ohm,
+		s->opts.esc.diode_v, s->opts.esc.pwm_g_s, s->opts.duty0, 1 - s->opts.duty0);
 	fprintf(out, "%-18s %5s  %13s  %20s  %13s  %13s\n", "", "", "current", "power", "rpm(P)",
 		"rpm(thr)");
 	fprintf(out, "%-18s %5s  %6s %6s  %6s %6s %6s  %6s %6s  %6s %6s\n", "motor", "rows", "rms",

@@ -3,13 +3,14 @@
  *
  * For every data row of a motor's test table (supply voltage V = p_over_i_v,
  * measured rpm, torque, throttle, current, power):
- *   current, power:  from measured rpm and torque through motor and ESC,
- *                    I = I0(omega) + Q Kv, V_m = omega/Kv + I R_m,
- *                    d = (V_m + I R_esc)/V, I_bus = d I, P = V I_bus;
+ *   current, power:  from measured rpm and torque through motor and ESC with
+ *                    their losses (drive.h: I = I0(omega) + Q Kv, the duty
+ *                    with the freewheel diodes, I_bus with the ripple loss);
  *   rpm_power:       the speed at which the model, at the measured torque,
  *                    draws the measured input power (inverts the above);
- *   rpm_throttle:    the speed at the measured torque with the throttle
- *                    command taken as the PWM duty, omega = Kv (d V - I (R_m + R_esc)).
+ *   rpm_throttle:    the speed at the measured torque at the duty that the
+ *                    bench ESC's command curve (VALIDATE_MOTOR_ESC_DUTY0)
+ *                    gives for the throttle command.
  * Errors are relative, predicted/measured - 1. Rows without data are skipped.
  *
  * Ownership: validate_motor_compute() fills a summary whose motors array the
@@ -23,18 +24,31 @@
 #include <stdio.h>
 
 #include "error.h"
+#include "esc.h"
 #include "motor.h"
 
 /* The ESC of the KDE bench: KDE-UAS125UVC, 125 A (index.csv). */
 #define VALIDATE_MOTOR_ESC_RATING_A 125.0
+/* Its command curve: duty = d0 + (1 - d0) command. The firmware's mapping
+ * is not published; d0 is fitted on the tables (rotorsizer validate stand:
+ * the duty the drive model needs at the measured rpm and torque, against
+ * the command), one value for the one ESC of every table. It is a property
+ * of that ESC's firmware, used only to compare with the tables: throttle in
+ * the rest of the program is the PWM duty. */
+#define VALIDATE_MOTOR_ESC_DUTY0 0.131
 
 struct validate_motor_opts {
 	double i0_exponent;      /* I0 speed rule (MOTOR_I0_EXPONENT by default) */
+	double r_factor;         /* winding resistance factor (MOTOR_R_FACTOR) */
 	bool skip_pi_mismatch;   /* leave out the "P/I differs from voltage label"
 				    blocks (default false: p_over_i_v is the supply) */
 	double min_torque_Nm;    /* leave out rows below this torque (default 0) */
-	double r_esc_ohm;        /* ESC resistance (default esc_of_rating(125 A)) */
+	struct esc esc;          /* the bench ESC (default esc_of_rating(125 A)) */
+	double duty0;            /* command curve (VALIDATE_MOTOR_ESC_DUTY0) */
 };
+/* The ideal model of earlier versions, for comparison: catalogue Rm, an
+ * ESC with resistance only, the command taken as the duty. */
+void validate_motor_ideal(struct validate_motor_opts *o);
 
 struct validate_motor_stats {
 	size_t n;

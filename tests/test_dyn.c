@@ -7,6 +7,7 @@
 
 #include "db.h"
 #include "design.h"
+#include "drive.h"
 #include "dyn.h"
 #include "trim.h"
 #include "testdesign.h"
@@ -235,12 +236,13 @@ static void test_rotor_steady_state(void **state)
 	dyn_state_from_trim(&m, omega, 0, NULL, 5.0, x);
 	struct dyn_aux aux;
 	dyn_rhs(&m, x, u, xd, &aux);
-	struct motor_op mop;
-	motor_at_speed(b.d.motor, thr * aux.v_bus, b.esc.r_ohm, w, &mop);
+	/* the drive's forward model at this duty and speed (drive.h) */
+	double i_m = drive_current(b.d.motor, &b.esc, aux.v_bus, thr, w);
+	double q_m = (i_m - motor_i0(b.d.motor, w)) / b.d.motor->kv_rad_per_s_per_V;
 	struct proptab_out po;
 	proptab_eval(b.tab, w, 0, &po);
-	assert_close(mop.torque_Nm, po.torque_Nm, 1e-9, 0);
-	assert_close(aux.current_a[0], mop.current_a, 1e-12, 0);
+	assert_close(q_m, po.torque_Nm, 1e-9, 0);
+	assert_close(aux.current_a[0], i_m, 1e-12, 0);
 	assert_close(aux.v_bus, battery_pack_ocv(&b.pack, DESIGN_SOC_NOMINAL) - b.pack.r_ohm * aux.i_bus, 1e-14, 0);
 	struct rotor_op op;
 	struct bus_op bus;

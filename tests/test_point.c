@@ -40,15 +40,16 @@ static void test_hover_balance(void **state)
 		double q_motor = (r.hover.motor_current_a - motor_i0(d.motor, r.hover.omega_rad_per_s)) /
 				 d.motor->kv_rad_per_s_per_V;
 		assert_close(q_motor, r.hover.torque_Nm, 1e-6, 0);
-		/* Motor speed equation: w = Kv (V_m - I R_m). */
+		/* Motor speed equation: w = Kv (V_m - I R), R in operation (drive.h). */
 		assert_close(r.hover.omega_rad_per_s,
 			     d.motor->kv_rad_per_s_per_V *
-				     (r.hover.motor_voltage_v - r.hover.motor_current_a * d.motor->rm_ohm),
+				     (r.hover.motor_voltage_v - r.hover.motor_current_a * motor_r_ohm(d.motor)),
 			     1e-6, 0);
-		/* Bus: V = V_oc - I R_pack, I = N t I_m + P_av / V. */
+		/* Bus: V = V_oc - I R_pack, I = N (t I_m + G V (t (1 - t))^2) + P_av / V (esc.h). */
+		double t = r.hover.throttle, ripple = r.esc.pwm_g_s * r.hover_bus.v_bus * t * (1 - t) * t * (1 - t);
 		assert_close(r.hover_bus.v_bus, r.hover_bus.v_oc - r.hover_bus.current_a * r.pack.r_ohm, 1e-9, 0);
 		assert_close(r.hover_bus.current_a,
-			     d.rotors * r.hover.throttle * r.hover.motor_current_a + d.avionics_w / r.hover_bus.v_bus,
+			     d.rotors * (t * r.hover.motor_current_a + ripple) + d.avionics_w / r.hover_bus.v_bus,
 			     1e-6, 0);
 		/* Figure of merit below one: shaft power above ideal momentum power. */
 		assert_true(r.hover_figure_of_merit < 1.0 && r.hover_figure_of_merit > 0.3);

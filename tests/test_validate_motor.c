@@ -38,10 +38,11 @@ static void compute(const struct validate_motor_opts *o, struct validate_motor_s
 		fail_msg("%s", err.msg);
 }
 
-/* Measured with the default rules: overall power RMS 17.7 %, mean -15.5 %
- * (the model under-predicts the losses; doc/components.md discusses why);
- * per motor RMS 11.4-22.5 %; the worst single row -54.7 % (KDE6213XF-185 at
- * 25 % throttle and 0.06 N m, where the 0.01 N m resolution alone is 8 %). */
+/* Measured with the default rules (the losses of drive.h): overall power RMS
+ * 7.5 %, mean -1.1 %; per motor RMS 5.0-11.0 %, mean -9.2 to +5.9 % (the
+ * catalogue Rm, I0 and Kv of single motors; doc/components.md); the worst
+ * single row 47 % (a 25 % throttle row at a few 0.01 N m, where the
+ * torque's resolution alone is 10-25 %). */
 static void test_against_kde(void **state)
 {
 	(void)state;
@@ -49,23 +50,21 @@ static void test_against_kde(void **state)
 	compute(NULL, &s);
 	assert_int_equal(s.nmotors, 15);
 	assert_int_equal(s.overall.n, 1399); /* every data row, P/I blocks included */
-	assert_true(s.overall.power_rms < 0.20);
-	assert_true(s.overall.current_rms < 0.20);
-	/* the known bias: losses under-predicted by 10-20 %, never over-predicted */
-	assert_in_range((long)(1000 * -s.overall.power_mean), 100, 200);
-	assert_true(s.overall.power_worst < 0.60);
-	/* rpm at the measured power and torque: the same bias seen from the other side */
-	assert_true(s.overall.rpm_power_rms < 0.30);
-	assert_true(s.overall.rpm_power_mean > 0);
-	/* throttle as duty is unbiased overall but scattered (ESC throttle curve) */
-	assert_true(fabs(s.overall.rpm_throttle_mean) < 0.03);
-	assert_true(s.overall.rpm_throttle_rms < 0.20);
+	assert_true(s.overall.power_rms < 0.080);
+	assert_true(s.overall.current_rms < 0.080);
+	assert_true(fabs(s.overall.power_mean) < 0.02);
+	assert_true(s.overall.power_worst < 0.50);
+	/* rpm at the measured power and torque: the same error seen from the other side */
+	assert_true(s.overall.rpm_power_rms < 0.11);
+	/* rpm at the bench ESC's command curve: unbiased, scattered (per-motor Kv) */
+	assert_true(fabs(s.overall.rpm_throttle_mean) < 0.02);
+	assert_true(s.overall.rpm_throttle_rms < 0.11);
 	size_t rows = 0;
 	for (size_t i = 0; i < s.nmotors; i++) {
 		const struct validate_motor_stats *m = &s.motors[i].s;
 		assert_true(m->n >= 35);
-		assert_true(m->power_rms < 0.25);
-		assert_true(m->power_mean < 0 && m->power_mean > -0.25);
+		assert_true(m->power_rms < 0.12);
+		assert_true(fabs(m->power_mean) < 0.10);
 		/* current and power agree because P/I is the supply voltage */
 		assert_close(m->current_rms, m->power_rms, 0.05, 0.002);
 		rows += m->n;
@@ -75,20 +74,27 @@ static void test_against_kde(void **state)
 }
 
 /* The I0 speed rule: sqrt(omega) (from the DriveCalc no-load points, not from
- * these tables) beats the constant I0 on the KDE data, 17.7 % against 18.4 %. */
+ * these tables) beats the constant I0 on the KDE data with the ideal model,
+ * 17.7 % against 18.4 %; and the losses of drive.h are what brings the error
+ * down, not the I0 rule. */
 static void test_i0_rules(void **state)
 {
 	(void)state;
 	struct validate_motor_opts o;
-	struct validate_motor_summary a, b;
-	validate_motor_defaults(&o);
+	struct validate_motor_summary a, b, c;
+	validate_motor_ideal(&o);
 	compute(&o, &a);
 	o.i0_exponent = 0;
 	compute(&o, &b);
 	assert_true(a.overall.power_rms < b.overall.power_rms);
+	assert_close(a.overall.power_rms, 0.177, 0.03, 0);
 	assert_close(b.overall.power_rms, 0.184, 0.03, 0);
+	validate_motor_defaults(&o);
+	compute(&o, &c);
+	assert_true(c.overall.power_rms < 0.5 * a.overall.power_rms);
 	validate_motor_free(&a);
 	validate_motor_free(&b);
+	validate_motor_free(&c);
 }
 
 static void test_options(void **state)
