@@ -23,7 +23,7 @@ CFLAGS  ?=
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(OPT) $(HARDEN) $(WARN) $(PKG_CFLAGS) -MMD -MP \
            -DRS_DATADIR_INSTALLED='"$(PREFIX)/share/rotorsizer"'
 LDFLAGS += $(LDHARDEN)
-# OpenMP threads for the design-space sweep (src/sweep.c); `override` keeps
+# OpenMP threads for the design-space sweep (src/space/sweep.c); `override` keeps
 # it when LDFLAGS is given on the command line (make check).
 CFLAGS  += -fopenmp
 override LDFLAGS += -fopenmp
@@ -36,9 +36,15 @@ override CC := mpicc
 CFLAGS  += -DRS_MPI
 endif
 
-LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+# The layers, bottom to top (doc/architecture.md; tools/layers.sh checks that
+# includes only go down or sideways). One -I per layer keeps `#include "x.h"`.
+LAYERS   = io physics vehicle flight space validate report cli
+INCS     = $(addprefix -Isrc/,$(LAYERS))
+LIB_SRC  = $(filter-out src/cli/main.c,$(wildcard $(LAYERS:%=src/%/*.c)))
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
-MAIN_OBJ = $(BUILD)/obj/main.o
+MAIN_OBJ = $(BUILD)/obj/cli/main.o
+# the installed headers (flat, in include/rotorsizer/); *_impl.h are private
+PUB_HDR  = $(filter-out %_impl.h,$(wildcard $(LAYERS:%=src/%/*.h)))
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      = $(BUILD)/librotorsizer.a
@@ -60,7 +66,8 @@ test-deps: deps
 	@sh tools/deps.sh $(TEST_DEB_PKGS)
 
 $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
-	$(CC) $(CFLAGS) -c $< -o $@
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INCS) -c $< -o $@
 $(BUILD)/obj $(BUILD)/tests:
 	mkdir -p $@
 
@@ -74,7 +81,7 @@ $(BIN): $(MAIN_OBJ) $(LIB)
 $(BUILD)/tests/pngcheck: tests/pngcheck.c | $(BUILD)/tests
 	$(CC) -std=c11 $(OPT) -Wall -Wextra $(LDFLAGS) -o $@ $< $$(pkg-config --cflags --libs libpng)
 $(BUILD)/tests/%: tests/%.c tests/testutil.h $(LIB) | $(BUILD)/tests
-	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
+	$(CC) $(CFLAGS) $(INCS) $(LDFLAGS) -o $@ $< $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
 
 # The whole test suite: every tests/test_*.c is a cmocka program, then the
 # command-line tests (tests/cli.sh) against the built binary.
@@ -93,13 +100,13 @@ run: deps
 	$(BIN) --data data report data/missions/default.ini --out reports/default
 
 $(BUILD)/bench: bench/bench.c $(LIB)
-	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+	$(CC) $(CFLAGS) $(INCS) $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
 # The planform families of generated propellers: APC families from the UIUC
 # geometries, the KDE carbon constants fitted on the stand tables, each
 # validated leave-one-out (tools/fit_prop_family.c, doc/prop-model.md).
 $(BUILD)/fit_prop_family: tools/fit_prop_family.c $(LIB)
-	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+	$(CC) $(CFLAGS) $(INCS) $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
 fit-props: deps
 	@$(MAKE) --no-print-directory $(BUILD)/fit_prop_family
@@ -128,7 +135,7 @@ install: $(BIN) $(LIB)
 	  $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/rotorsizer
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/librotorsizer.a
-	install -m 644 src/*.h $(DESTDIR)$(PREFIX)/include/rotorsizer/
+	install -m 644 $(PUB_HDR) $(DESTDIR)$(PREFIX)/include/rotorsizer/
 	install -d $(DESTDIR)$(PREFIX)/share/rotorsizer/data
 	cp -R data/. $(DESTDIR)$(PREFIX)/share/rotorsizer/data/
 	install -m 644 motors.csv propellers.csv $(DESTDIR)$(PREFIX)/share/rotorsizer/
@@ -142,4 +149,4 @@ uninstall:
 clean:
 	rm -rf build build-san build-fuzz build-mpi
 
--include $(wildcard $(BUILD)/obj/*.d $(BUILD)/tests/*.d)
+-include $(wildcard $(BUILD)/obj/*/*.d $(BUILD)/tests/*.d)

@@ -8,11 +8,12 @@ secs=${1:-60}
 cc=${FUZZ_CC:-clang}
 out=build-fuzz
 san="-fsanitize=address,undefined -fno-sanitize-recover=all"
-cflags="-std=c11 -D_DEFAULT_SOURCE -g -O1 -Isrc $(pkg-config --cflags nlopt inih libcjson plplot)"
+incs=""; for l in src/*/; do incs="$incs -I${l%/}"; done   # one -I per layer
+cflags="-std=c11 -D_DEFAULT_SOURCE -g -O1 $incs $(pkg-config --cflags nlopt inih libcjson plplot)"
 libs="$(pkg-config --libs nlopt inih libcjson plplot) -lcsv -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense -lm"
 mkdir -p "$out/obj" "$out/corpus"
-for f in src/*.c; do
-  case $f in src/main.c) continue ;; esac
+for f in src/*/*.c; do
+  case $f in src/cli/main.c) continue ;; esac
   o="$out/obj/$(basename "$f" .c).o"
   [ "$o" -nt "$f" ] || $cc $cflags $san -fsanitize=fuzzer-no-link -c "$f" -o "$o"
 done
