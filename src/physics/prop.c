@@ -17,7 +17,7 @@
 
 #include "airfoil.h"
 #include "csvdb.h"
-#include "proptab.h"
+#include "prop_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -351,36 +351,6 @@ done:
 
 /* ---- models ------------------------------------------------------------ */
 
-struct prop_model_ops {
-	const char *name;
-	enum rs_status (*eval)(const struct prop_model *m, const struct atmosphere *atm,
-			       double rpm, double v, struct prop_point *out);
-};
-
-struct prop_model {
-	const struct prop_model_ops *ops;
-	double D, R;                   /* m */
-	int B;
-	/* bemt */
-	struct prop_bemt_opts o;
-	struct airfoil *af_in, *af_out;
-	int ne;
-	double r[PROP_MAX_ELEM], dr[PROP_MAX_ELEM], c[PROP_MAX_ELEM];   /* m */
-	double beta[PROP_MAX_ELEM];    /* rad */
-	double sig[PROP_MAX_ELEM];     /* local solidity B c / (2 pi r) */
-	double w_out[PROP_MAX_ELEM];   /* weight of the outer section */
-	double r_R[PROP_MAX_ELEM], c_R[PROP_MAX_ELEM];
-	double span;                   /* m, integrated span */
-	/* momentum */
-	double sigma;                  /* B c75 / (pi R) */
-	double theta75;                /* rad */
-	/* table (owned) */
-	struct proptab *tab;
-	double tab_rho;                /* kg/m^3 of the tabulated atmosphere */
-	double stall_dw;               /* rad/s between the stall nodes */
-	double stall0[PROPTAB_NW];     /* stall fraction at V = 0, omega = i stall_dw */
-};
-
 void prop_bemt_opts_default(struct prop_bemt_opts *o)
 {
 	memset(o, 0, sizeof *o);
@@ -420,7 +390,8 @@ void prop_model_free(struct prop_model *m)
 {
 	if (!m)
 		return;
-	proptab_free(m->tab);
+	if (m->ops && m->ops->release)
+		m->ops->release(m);
 	if (m->af_out != m->af_in)
 		airfoil_free(m->af_out);
 	airfoil_free(m->af_in);
@@ -775,85 +746,8 @@ static enum rs_status momentum_eval(const struct prop_model *m, const struct atm
 	return RS_OK;
 }
 
-/* Table model: CT and CP from a proptab (C1 cubic convolution over omega and
- * V, built once from another model in one atmosphere), loads with the
- * caller's density, T = CT rho n^2 D^4, Q = CP rho n^2 D^5 / (2 pi). The
- * stall fraction is tabulated at V = 0 only (linear in omega) and reported
- * at every V: axial inflow lowers the blade angles of attack, so this errs
- * on the stalled side. */
-static enum rs_status table_eval(const struct prop_model *m, const struct atmosphere *atm,
-				 double rpm, double v, struct prop_point *out)
-{
-	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D, rho = atm->rho_kg_per_m3;
-	struct proptab_out po;
-	proptab_eval(m->tab, omega, v, &po);
-	double D4 = D * D * D * D, nn = n * n;
-	out->rpm = rpm;
-	out->speed_mps = v;
-	out->J = v / (n * D);
-	out->ct = po.thrust_N / (m->tab_rho * nn * D4);
-	out->cp = po.torque_Nm * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
-	out->thrust_N = out->ct * rho * nn * D4;
-	out->torque_Nm = out->cp * rho * nn * D4 * D / (2.0 * M_PI);
-	out->power_W = out->torque_Nm * omega;
-	out->efficiency = (v > 0 && out->cp > 0) ? out->J * out->ct / out->cp : 0.0;
-	out->figure_of_merit = (v == 0 && out->ct > 0 && out->cp > 0)
-		? pow(out->ct, 1.5) / (sqrt(M_PI / 2.0) * out->cp) : 0.0;
-	double vt = omega * m->R;
-	out->tip_mach = sqrt(vt * vt + v * v) / atm->a_mps;
-	double x = omega / m->stall_dw;
-	int i = (int)x;
-	if (i >= PROPTAB_NW - 1)
-		out->stall_fraction = m->stall0[PROPTAB_NW - 1];
-	else
-		out->stall_fraction = m->stall0[i] + (x - i) * (m->stall0[i + 1] - m->stall0[i]);
-	return RS_OK;
-}
-
 static const struct prop_model_ops ops_bemt = {.name = "bemt", .eval = bemt_eval};
 static const struct prop_model_ops ops_momentum = {.name = "momentum", .eval = momentum_eval};
-static const struct prop_model_ops ops_table = {.name = "table", .eval = table_eval};
-
-struct prop_model *prop_model_create_table(const struct prop *p, const struct prop_model *src,
-					   const struct atmosphere *atm, double omega_max_rad_s,
-					   double v_max_mps, struct rs_error *err)
-{
-	struct prop_model *m = calloc(1, sizeof *m);
-	if (!m) {
-		rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
-		return NULL;
-	}
-	m->ops = &ops_table;
-	m->o = src->o;
-	m->D = p->diameter_m;
-	m->R = 0.5 * p->diameter_m;
-	m->B = p->blades;
-	m->sigma = src->sigma;
-	m->theta75 = src->theta75;
-	m->tab_rho = atm->rho_kg_per_m3;
-	if (!(m->tab = proptab_create(src, p->diameter_m, atm, omega_max_rad_s, v_max_mps, err)))
-		goto fail;
-	m->stall_dw = omega_max_rad_s / (PROPTAB_NW - 1);
-	for (int i = 1; i < PROPTAB_NW; i++) {
-		struct prop_point pp;
-		if (prop_eval(src, atm, i * m->stall_dw * 60.0 / (2.0 * M_PI), 0, &pp) != RS_OK) {
-			rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "prop %s: the model failed at %.0f rpm", p->id,
-				     i * m->stall_dw * 60.0 / (2.0 * M_PI));
-			goto fail;
-		}
-		m->stall0[i] = pp.stall_fraction;
-	}
-	m->stall0[0] = m->stall0[1];
-	return m;
-fail:
-	prop_model_free(m);
-	return NULL;
-}
-
-const struct proptab *prop_model_table(const struct prop_model *m)
-{
-	return m->tab;
-}
 
 struct prop_model *prop_model_create(const struct prop *p, const char *kind,
 				     const char *airfoil_dir, struct rs_error *err)

@@ -7,7 +7,8 @@
  * blade-element momentum model "bemt" (default), "momentum", the ideal
  * actuator disk with a figure of merit, kept as a baseline for validation,
  * and "table", another model tabulated once in one atmosphere
- * (prop_model_create_table; the design-space sweep shares these).
+ * (prop_model_create_table, declared in proptab.h; the design-space sweep
+ * shares these).
  *
  * Ownership: prop_load() returns an array (free()); prop_model_create()
  * returns a handle (prop_model_free()). prop_eval() is pure and thread-safe.
@@ -165,18 +166,6 @@ struct prop_model *prop_model_create(const struct prop *p, const char *kind,
 void prop_model_free(struct prop_model *m);
 const char *prop_model_name(const struct prop_model *m);
 
-/* The "table" model: src tabulated over omega in [0, omega_max_rad_s] and
- * axial inflow in [0, v_max_mps] in atmosphere atm (proptab.h: CT and CP,
- * C1 cubic convolution; beyond the speed range the coefficients are held),
- * plus the stall fraction at zero inflow. Loads use the density of the
- * atmosphere passed to prop_eval, the coefficients that of atm. src is only
- * read during the call; the handle owns its table (prop_model_free()). */
-struct prop_model *prop_model_create_table(const struct prop *p, const struct prop_model *src,
-					   const struct atmosphere *atm, double omega_max_rad_s,
-					   double v_max_mps, struct rs_error *err);
-/* The table behind a "table" model (NULL for the others); lives as long as
- * the model. */
-const struct proptab *prop_model_table(const struct prop_model *m);
 
 /* Performance at rpm (> 0) and axial speed v_axial (>= 0 climb / forward
  * inflow) in the given atmosphere. Always returns finite numbers. */

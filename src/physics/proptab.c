@@ -1,9 +1,14 @@
-/* proptab.c: tabulated propeller loads with smooth interpolation. */
+/* proptab.c: tabulated propeller loads with smooth interpolation, and the
+ * "table" prop model over them (prop_model_create_table). The model kind
+ * lives here, not in prop.c, so that prop.c does not need this file: prop.c
+ * knows models, proptab.c knows prop.c's models (prop_impl.h), not back. */
 #include "proptab.h"
 
 #include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
+
+#include "prop_impl.h"
 
 struct proptab {
 	double omega_max, v_max, dw, dv;
@@ -15,6 +20,9 @@ struct proptab {
 	/* the same with one ghost node on every side (linear extrapolation),
 	 * so that the interpolation never needs edge cases */
 	double gct[PROPTAB_NV + 2][PROPTAB_NW + 2], gcp[PROPTAB_NV + 2][PROPTAB_NW + 2];
+	/* the "table" model's stall fraction at V = 0 (prop_model_create_table) */
+	double stall_dw;               /* rad/s between the stall nodes */
+	double stall0[PROPTAB_NW];     /* stall fraction at omega = i stall_dw */
 };
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
@@ -176,4 +184,92 @@ void proptab_eval(const struct proptab *t, double omega, double v, struct propta
 	out->dQ_dv = kQ * cpv * n * n;
 	if (clamped_v) /* held at the table's edge: no slope beyond it */
 		out->dT_dv = out->dQ_dv = 0;
+}
+
+/* ---- the "table" prop model ------------------------------------------- */
+
+/* Table model: CT and CP from a proptab (C1 cubic convolution over omega and
+ * V, built once from another model in one atmosphere), loads with the
+ * caller's density, T = CT rho n^2 D^4, Q = CP rho n^2 D^5 / (2 pi). The
+ * stall fraction is tabulated at V = 0 only (linear in omega) and reported
+ * at every V: axial inflow lowers the blade angles of attack, so this errs
+ * on the stalled side. */
+static enum rs_status table_eval(const struct prop_model *m, const struct atmosphere *atm,
+				 double rpm, double v, struct prop_point *out)
+{
+	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D, rho = atm->rho_kg_per_m3;
+	struct proptab_out po;
+	proptab_eval(m->tab, omega, v, &po);
+	double D4 = D * D * D * D, nn = n * n;
+	out->rpm = rpm;
+	out->speed_mps = v;
+	out->J = v / (n * D);
+	out->ct = po.thrust_N / (m->tab_rho * nn * D4);
+	out->cp = po.torque_Nm * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
+	out->thrust_N = out->ct * rho * nn * D4;
+	out->torque_Nm = out->cp * rho * nn * D4 * D / (2.0 * M_PI);
+	out->power_W = out->torque_Nm * omega;
+	out->efficiency = (v > 0 && out->cp > 0) ? out->J * out->ct / out->cp : 0.0;
+	out->figure_of_merit = (v == 0 && out->ct > 0 && out->cp > 0)
+		? pow(out->ct, 1.5) / (sqrt(M_PI / 2.0) * out->cp) : 0.0;
+	double vt = omega * m->R;
+	out->tip_mach = sqrt(vt * vt + v * v) / atm->a_mps;
+	const struct proptab *t = m->tab;
+	double x = omega / t->stall_dw;
+	int i = (int)x;
+	if (i >= PROPTAB_NW - 1)
+		out->stall_fraction = t->stall0[PROPTAB_NW - 1];
+	else
+		out->stall_fraction = t->stall0[i] + (x - i) * (t->stall0[i + 1] - t->stall0[i]);
+	return RS_OK;
+}
+
+static void table_release(struct prop_model *m)
+{
+	proptab_free(m->tab);
+	m->tab = NULL;
+}
+
+static const struct prop_model_ops ops_table = {.name = "table", .eval = table_eval, .release = table_release};
+
+struct prop_model *prop_model_create_table(const struct prop *p, const struct prop_model *src,
+					   const struct atmosphere *atm, double omega_max_rad_s,
+					   double v_max_mps, struct rs_error *err)
+{
+	struct prop_model *m = calloc(1, sizeof *m);
+	if (!m) {
+		rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
+		return NULL;
+	}
+	m->ops = &ops_table;
+	m->o = src->o;
+	m->D = p->diameter_m;
+	m->R = 0.5 * p->diameter_m;
+	m->B = p->blades;
+	m->sigma = src->sigma;
+	m->theta75 = src->theta75;
+	m->tab_rho = atm->rho_kg_per_m3;
+	if (!(m->tab = proptab_create(src, p->diameter_m, atm, omega_max_rad_s, v_max_mps, err)))
+		goto fail;
+	struct proptab *t = m->tab;
+	t->stall_dw = omega_max_rad_s / (PROPTAB_NW - 1);
+	for (int i = 1; i < PROPTAB_NW; i++) {
+		struct prop_point pp;
+		if (prop_eval(src, atm, i * t->stall_dw * 60.0 / (2.0 * M_PI), 0, &pp) != RS_OK) {
+			rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "prop %s: the model failed at %.0f rpm", p->id,
+				     i * t->stall_dw * 60.0 / (2.0 * M_PI));
+			goto fail;
+		}
+		t->stall0[i] = pp.stall_fraction;
+	}
+	t->stall0[0] = t->stall0[1];
+	return m;
+fail:
+	prop_model_free(m);
+	return NULL;
+}
+
+const struct proptab *prop_model_table(const struct prop_model *m)
+{
+	return m->tab;
 }

@@ -41,4 +41,18 @@ void proptab_eval(const struct proptab *t, double omega, double v, struct propta
 double proptab_omega_max(const struct proptab *t);
 double proptab_v_max(const struct proptab *t);
 
+/* The "table" model: src tabulated over omega in [0, omega_max_rad_s] and
+ * axial inflow in [0, v_max_mps] in atmosphere atm (proptab.h: CT and CP,
+ * C1 cubic convolution; beyond the speed range the coefficients are held),
+ * plus the stall fraction at zero inflow. Loads use the density of the
+ * atmosphere passed to prop_eval, the coefficients that of atm. src is only
+ * read during the call; the handle owns its table (prop_model_free()).
+ * Defined here, not in prop.c, to keep prop.c free of this header. */
+struct prop_model *prop_model_create_table(const struct prop *p, const struct prop_model *src,
+					   const struct atmosphere *atm, double omega_max_rad_s,
+					   double v_max_mps, struct rs_error *err);
+/* The table behind a "table" model (NULL for the others); lives as long as
+ * the model. */
+const struct proptab *prop_model_table(const struct prop_model *m);
+
 #endif

@@ -1,0 +1,46 @@
+/* prop_impl.h: the inside of a prop model, private to the physics layer.
+ *
+ * prop.c defines the "bemt" and "momentum" kinds, proptab.c the "table"
+ * kind (a model tabulated once in one atmosphere); both fill this struct and
+ * its ops. Nothing outside prop.c and proptab.c includes this file (it is not
+ * installed); everyone else holds a struct prop_model as an opaque handle.
+ */
+#ifndef RS_PROP_IMPL_H
+#define RS_PROP_IMPL_H
+
+#include "prop.h"
+
+struct airfoil;
+struct proptab;
+
+struct prop_model_ops {
+	const char *name;
+	enum rs_status (*eval)(const struct prop_model *m, const struct atmosphere *atm,
+			       double rpm, double v, struct prop_point *out);
+	/* frees what the kind owns beside the struct (NULL: nothing) */
+	void (*release)(struct prop_model *m);
+};
+
+struct prop_model {
+	const struct prop_model_ops *ops;
+	double D, R;                   /* m */
+	int B;
+	/* bemt */
+	struct prop_bemt_opts o;
+	struct airfoil *af_in, *af_out;
+	int ne;
+	double r[PROP_MAX_ELEM], dr[PROP_MAX_ELEM], c[PROP_MAX_ELEM];   /* m */
+	double beta[PROP_MAX_ELEM];    /* rad */
+	double sig[PROP_MAX_ELEM];     /* local solidity B c / (2 pi r) */
+	double w_out[PROP_MAX_ELEM];   /* weight of the outer section */
+	double r_R[PROP_MAX_ELEM], c_R[PROP_MAX_ELEM];
+	double span;                   /* m, integrated span */
+	/* momentum */
+	double sigma;                  /* B c75 / (pi R) */
+	double theta75;                /* rad */
+	/* table (owned; its stall nodes live in the proptab, proptab.c) */
+	struct proptab *tab;
+	double tab_rho;                /* kg/m^3 of the tabulated atmosphere */
+};
+
+#endif
