@@ -44,7 +44,7 @@ LIB_SRC  = $(filter-out src/cli/main.c,$(wildcard $(LAYERS:%=src/%/*.c)))
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
 MAIN_OBJ = $(BUILD)/obj/cli/main.o
 # the installed headers (flat, in include/rotorsizer/); *_impl.h are private
-PUB_HDR  = $(filter-out %_impl.h,$(wildcard $(LAYERS:%=src/%/*.h)))
+PUB_HDR  = $(filter-out %_impl.h src/cli/cli_common.h,$(wildcard $(LAYERS:%=src/%/*.h)))
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      = $(BUILD)/librotorsizer.a
