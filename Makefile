@@ -2,6 +2,7 @@
 # Front door: `make run` and `make test` (both install missing Debian packages
 # through `make deps`). See README.md.
 
+VERSION  = 0.1.0
 PREFIX  ?= /usr/local
 DESTDIR ?=
 BUILD   ?= build
@@ -21,7 +22,7 @@ HARDEN ?= -D_FORTIFY_SOURCE=2 -fstack-protector-strong -fPIE
 LDHARDEN ?= -pie
 CFLAGS  ?=
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(OPT) $(HARDEN) $(WARN) $(PKG_CFLAGS) -MMD -MP \
-           -DRS_DATADIR_INSTALLED='"$(PREFIX)/share/rotorsizer"'
+           -DRS_DATADIR_INSTALLED='"$(PREFIX)/share/rotorsizer"' -DRS_VERSION='"$(VERSION)"'
 LDFLAGS += $(LDHARDEN)
 # OpenMP threads for the design-space sweep (src/space/sweep.c); `override` keeps
 # it when LDFLAGS is given on the command line (make check).
@@ -51,7 +52,7 @@ LIB      = $(BUILD)/librotorsizer.a
 BIN      = $(BUILD)/rotorsizer
 
 
-.PHONY: all deps test-deps run test check bench fit-props fuzz mpi install uninstall clean
+.PHONY: all deps test-deps run test check bench fit-props fuzz mpi install uninstall clean examples layers
 all: $(BIN) $(LIB)
 
 # Debian packages the build and the tests need; installed only when missing.
@@ -87,6 +88,7 @@ $(BUILD)/tests/%: tests/%.c tests/testutil.h $(LIB) | $(BUILD)/tests
 # command-line tests (tests/cli.sh) against the built binary.
 test: test-deps
 	@$(MAKE) --no-print-directory $(BIN) $(TEST_BIN) $(BUILD)/tests/pngcheck
+	@sh tools/layers.sh --self-test && sh tools/layers.sh src
 	@sh tools/runtests.sh $(BUILD) $(TEST_BIN)
 
 # The same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
@@ -140,13 +142,30 @@ install: $(BIN) $(LIB)
 	cp -R data/. $(DESTDIR)$(PREFIX)/share/rotorsizer/data/
 	install -m 644 motors.csv propellers.csv $(DESTDIR)$(PREFIX)/share/rotorsizer/
 	install -m 644 doc/rotorsizer.1 $(DESTDIR)$(PREFIX)/share/man/man1/rotorsizer.1
+	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' rotorsizer.pc.in \
+	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/rotorsizer.pc
+
+# The example programs against an installed librotorsizer, found by
+# pkg-config (PKG_CONFIG_PATH=.../lib/pkgconfig for a staged install, with
+# PKG_CONFIG_SYSROOT_DIR=DESTDIR; .ci/run does this).
+EXAMPLES = $(BUILD)/examples/hover
+examples: $(EXAMPLES)
+$(BUILD)/examples/%: examples/%.c
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -D_DEFAULT_SOURCE $(OPT) $(WARN) -o $@ $< $$(pkg-config --cflags --libs --static rotorsizer)
 
 uninstall:
 	rm -rf $(DESTDIR)$(PREFIX)/bin/rotorsizer $(DESTDIR)$(PREFIX)/lib/librotorsizer.a \
 	  $(DESTDIR)$(PREFIX)/include/rotorsizer $(DESTDIR)$(PREFIX)/share/rotorsizer \
-	  $(DESTDIR)$(PREFIX)/share/man/man1/rotorsizer.1
+	  $(DESTDIR)$(PREFIX)/share/man/man1/rotorsizer.1 $(DESTDIR)$(PREFIX)/lib/pkgconfig/rotorsizer.pc
+
+# The shape of src/: includes go down the layers, size limits (also in `make test`).
+layers:
+	@sh tools/layers.sh --self-test
+	@sh tools/layers.sh src
 
 clean:
-	rm -rf build build-san build-fuzz build-mpi
+	rm -rf build build-san build-fuzz build-mpi build-examples build-wip
 
 -include $(wildcard $(BUILD)/obj/*/*.d $(BUILD)/tests/*.d)
