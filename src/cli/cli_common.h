@@ -108,9 +108,13 @@ int cli_usage_error(const char *fmt, ...);
 int cli_report_error(const struct rs_error *err);
 bool cli_out_open(struct out *o);
 int cli_out_close(struct out *o, bool emit);
+int cli_out_end(struct out *o, int rc);
 bool cli_json_print(FILE *f, cJSON *root);
 int cli_parse_opts(int argc, char **argv, const struct optdef *defs, struct opts *o,
 		      const char *cmd);
+bool cli_begin(int argc, char **argv, const struct optdef *defs, const char *help, const char *cmd,
+	       struct opts *o, int *rc);
+int cli_opt_index(const struct optdef *defs, const char *name, size_t len);
 const char *cli_opt(const struct opts *o, const char *name);
 bool cli_flag(const struct opts *o, const char *name);
 const char *cli_opt_what(const struct opts *o, const char *name, char *buf, size_t n);

@@ -57,13 +57,9 @@ static const struct optdef control_opts[] = {
 int cmd_control(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, control_opts, &o, "control");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, control_opts, control_help, "control", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(control_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos)
 		return cli_usage_error("control: unexpected argument '%s'", o.pos[0]);
 	static const char *const required[] = {"frame", "arm", "mass", "max-thrust", "km"};
@@ -154,8 +150,7 @@ int cmd_control(int argc, char **argv, const struct globals *g)
 		}
 	}
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	rs_db_close(db);
 	return rc;
 }

@@ -50,13 +50,9 @@ static const char data_help[] =
 int cmd_data(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, cli_help_only, &o, "data");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, cli_help_only, data_help, "data", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(data_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos != 1 || strcmp(o.pos[0], "check") != 0)
 		return cli_usage_error("data: expected 'data check'");
 	struct rs_db *db = cli_open_db(g, &rc);
@@ -141,7 +137,7 @@ int cmd_data(int argc, char **argv, const struct globals *g)
 	fprintf(out.f, "%-10s %4zu  motors with KDE test tables: %zu rows compared\n", "", nkde, nkrows);
 	fprintf(out.f, "all files valid\n");
 done:
-	rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	rs_db_close(db);
 	return rc;
 }

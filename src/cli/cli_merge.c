@@ -110,13 +110,9 @@ done:
 int cmd_merge(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, merge_opts, &o, "merge");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, merge_opts, merge_help, "merge", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(merge_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos < 1 || !cli_opt(&o, "out"))
 		return cli_usage_error("merge: expected SHARD.csv... --out FILE.csv");
 	struct shard {

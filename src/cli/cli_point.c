@@ -159,14 +159,10 @@ int cmd_point(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	struct ini_ctx ini;
-	int rc = cli_parse_opts(argc, argv, point_opts, &o, "point");
+	int rc;
 	memset(&ini, 0, sizeof ini);
-	if (rc)
+	if (cli_begin(argc, argv, point_opts, point_help, "point", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(point_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos > 1)
 		return cli_usage_error("point: one design file at most, got '%s' and '%s'", o.pos[0], o.pos[1]);
 	if (o.npos == 1 && (rc = cli_read_ini(o.pos[0], &o, &ini))) {
@@ -232,8 +228,7 @@ int cmd_point(int argc, char **argv, const struct globals *g)
 		}
 	}
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	cJSON_Delete(root);
 	rs_db_close(db);
 	cli_ini_free(&ini);

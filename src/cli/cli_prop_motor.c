@@ -58,13 +58,9 @@ static const struct optdef prop_opts[] = {
 int cmd_prop(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, prop_opts, &o, "prop");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, prop_opts, prop_help, "prop", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(prop_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos)
 		return cli_usage_error("prop: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "prop"))
@@ -155,8 +151,7 @@ int cmd_prop(int argc, char **argv, const struct globals *g)
 	if (json && !cli_json_print(out.f, root))
 		rc = CLI_FAIL;
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	cJSON_Delete(root);
 	prop_model_free(pm);
 	rs_db_close(db);
@@ -177,13 +172,9 @@ static const struct optdef motor_opts[] = {
 int cmd_motor(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, motor_opts, &o, "motor");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, motor_opts, motor_help, "motor", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(motor_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos)
 		return cli_usage_error("motor: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "motor") || !cli_opt(&o, "volts"))
@@ -244,8 +235,7 @@ int cmd_motor(int argc, char **argv, const struct globals *g)
 			mo.electric_power_w, "efficiency", 100 * mo.efficiency);
 	}
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	rs_db_close(db);
 	return rc;
 }

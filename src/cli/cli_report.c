@@ -159,14 +159,10 @@ int cmd_report(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	struct ini_ctx ini;
-	int rc = cli_parse_opts(argc, argv, report_opts, &o, "report");
+	int rc;
 	memset(&ini, 0, sizeof ini);
-	if (rc)
+	if (cli_begin(argc, argv, report_opts, report_help, "report", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(report_help, stdout);
-		return CLI_OK;
-	}
 	const char *from = cli_opt(&o, "from");
 	int top = 3;
 	if (!from && cli_opt(&o, "top"))

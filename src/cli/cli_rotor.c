@@ -179,13 +179,9 @@ static double bench_g_per_w(const struct rotor_op *op)
 int cmd_rotor(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, rotor_opts, &o, "rotor");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, rotor_opts, rotor_help, "rotor", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(rotor_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos)
 		return cli_usage_error("rotor: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "motor") || !cli_opt(&o, "prop") || !cli_opt(&o, "volts"))
@@ -346,8 +342,7 @@ int cmd_rotor(int argc, char **argv, const struct globals *g)
 	if (json && !cli_json_print(out.f, root))
 		rc = CLI_FAIL;
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	cJSON_Delete(root);
 	free(ops);
 	prop_model_free(pm);

@@ -60,13 +60,9 @@ static const struct optdef select_opts[] = {
 int cmd_select(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, select_opts, &o, "select");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, select_opts, select_help, "select", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(select_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos)
 		return cli_usage_error("select: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "payload"))
@@ -207,8 +203,7 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 	else if (n == 0)
 		fputs("no build meets the constraints\n", out.f);
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	cJSON_Delete(root);
 	sweep_free(w);
 	sweep_space_free(&s);

@@ -290,13 +290,9 @@ done:
 int cmd_sim(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, sim_opts, &o, "sim");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, sim_opts, sim_help, "sim", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(sim_help, stdout);
-		return CLI_OK;
-	}
 	return run_scenarios(&o, g, "sim", false);
 }
 
@@ -310,12 +306,8 @@ static const struct optdef check_opts[] = {{"help", false}, DESIGN_OPTS, {"json"
 int cmd_check(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, check_opts, &o, "check");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, check_opts, check_help, "check", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(check_help, stdout);
-		return CLI_OK;
-	}
 	return run_scenarios(&o, g, "check", true);
 }

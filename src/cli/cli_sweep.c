@@ -220,13 +220,9 @@ int cmd_sweep(int argc, char **argv, const struct globals *g)
 static int sweep_main(int argc, char **argv, const struct globals *g, int rank)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, sweep_opts, &o, "sweep");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, sweep_opts, sweep_help, "sweep", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(sweep_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos != 1)
 		return cli_usage_error("sweep: expected one space file (see 'rotorsizer sweep --help')");
 	int top = 0, threads = cli_default_threads(), si = 0, sn = 0, checks = -1;

@@ -178,13 +178,9 @@ int cmd_trim(int argc, char **argv, const struct globals *g)
 	struct opts o;
 	struct ini_ctx ini;
 	memset(&ini, 0, sizeof ini);
-	int rc = cli_parse_opts(argc, argv, trim_opts, &o, "trim");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, trim_opts, trim_help, "trim", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(trim_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos > 1)
 		return cli_usage_error("trim: one design file at most");
 	if (o.npos == 1 && (rc = cli_read_ini(o.pos[0], &o, &ini))) {
@@ -285,8 +281,7 @@ int cmd_trim(int argc, char **argv, const struct globals *g)
 	if (json)
 		cli_json_print(out.f, root);
 done:
-	if (out.f)
-		rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	cJSON_Delete(root);
 	rs_db_close(db);
 	cli_ini_free(&ini);

@@ -61,13 +61,9 @@ static const struct optdef validate_opts[] = {{"help", false}, {"json", false}, 
 int cmd_validate(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
-	int rc = cli_parse_opts(argc, argv, validate_opts, &o, "validate");
-	if (rc)
+	int rc;
+	if (cli_begin(argc, argv, validate_opts, validate_help, "validate", &o, &rc))
 		return rc;
-	if (cli_flag(&o, "help")) {
-		fputs(validate_help, stdout);
-		return CLI_OK;
-	}
 	if (o.npos != 1 || (strcmp(o.pos[0], "props") != 0 && strcmp(o.pos[0], "motors") != 0 &&
 			    strcmp(o.pos[0], "stand") != 0))
 		return cli_usage_error("validate: expected 'validate props', 'validate motors' or 'validate stand'");
@@ -100,7 +96,7 @@ int cmd_validate(int argc, char **argv, const struct globals *g)
 	}
 	if (st != RS_OK)
 		rc = cli_report_error(&err);
-	rc = cli_out_close(&out, rc == CLI_OK) ? CLI_FAIL : rc;
+	rc = cli_out_end(&out, rc);
 	rs_db_close(db);
 	return rc;
 }
