@@ -3,6 +3,10 @@
  * Ownership: struct rs_error is a plain value owned by the caller; functions
  * that can fail take a `struct rs_error *err` (may be NULL) and fill it at the
  * point of failure with the file, line and column where the bad input is.
+ *
+ * API: stable (kept across versions; examples/hover.c uses it through the
+ * installed include/rotorsizer/ and rotorsizer.pc). Other installed headers
+ * may change between versions (doc/architecture.md).
  */
 #ifndef RS_ERROR_H
 #define RS_ERROR_H

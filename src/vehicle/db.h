@@ -8,6 +8,10 @@
  *
  * Ownership: rs_db_open() returns a handle freed by rs_db_close(); the
  * arrays it exposes live as long as the handle.
+ *
+ * API: stable (kept across versions; examples/hover.c uses it through the
+ * installed include/rotorsizer/ and rotorsizer.pc). Other installed headers
+ * may change between versions (doc/architecture.md).
  */
 #ifndef RS_DB_H
 #define RS_DB_H

@@ -6,6 +6,10 @@
  * Ownership: design_build() fills a caller-owned struct design_build and
  * allocates the propeller model and table in it; design_build_free() frees
  * them. The struct design only points into the databases (not owned).
+ *
+ * API: stable (kept across versions; examples/hover.c uses it through the
+ * installed include/rotorsizer/ and rotorsizer.pc). Other installed headers
+ * may change between versions (doc/architecture.md).
  */
 #ifndef RS_DESIGN_H
 #define RS_DESIGN_H

@@ -17,6 +17,10 @@
  * Ownership: point_analyse() fills a caller-owned struct; it builds the
  * design (propeller model and table) and frees it itself.
  * point_analyse_build() uses the caller's build.
+ *
+ * API: stable (kept across versions; examples/hover.c uses it through the
+ * installed include/rotorsizer/ and rotorsizer.pc). Other installed headers
+ * may change between versions (doc/architecture.md).
  */
 #ifndef RS_POINT_H
 #define RS_POINT_H
