@@ -394,6 +394,45 @@ static void lt_l_solve(const double *L, int m, int q, const double *y, double *s
 	solve_small(q, M, rhs, s);
 }
 
+/* One step of an active-set iteration along delta over the free set: the
+ * longest step (at most 1) that keeps u in the box; the bound that blocks it
+ * joins the working set. Returns 1 when nothing blocked (u is the face's
+ * optimum), else 0. Shared by both stages of alloc_solve_ex. */
+static int box_step(const int *free, int k, const double *delta, const double *u_min,
+		    const double *u_max, double *u, int *state)
+{
+	int at_face_opt;
+	double alpha = 1.0;
+	int block = -1;
+	for (int j = 0; j < k; j++) {
+		int i = free[j];
+		double a = INFINITY;
+		if (delta[j] < 0.0)
+			a = (u_min[i] - u[i]) / delta[j];
+		else if (delta[j] > 0.0)
+			a = (u_max[i] - u[i]) / delta[j];
+		if (a < alpha) {
+			alpha = a;
+			block = j;
+		}
+	}
+	if (alpha < 0.0)
+		alpha = 0.0;
+	for (int j = 0; j < k; j++)
+		u[free[j]] += alpha * delta[j];
+	if (block >= 0) {
+		int i = free[block];
+		u[i] = delta[block] < 0.0 ? u_min[i] : u_max[i];
+		state[i] = delta[block] < 0.0 ? AT_LO : AT_HI;
+		at_face_opt = 0;
+	} else {
+		at_face_opt = 1;
+	}
+	for (int j = 0; j < k; j++) /* clip rounding */
+		u[free[j]] = fmin(fmax(u[free[j]], u_min[free[j]]), u_max[free[j]]);
+	return at_face_opt;
+}
+
 enum rs_status alloc_solve_ex(const double *B, int n, const double *u_min, const double *u_max,
 			      const double demand[4], const struct alloc_solve_opts *opt,
 			      double *u_out, struct alloc_solve_info *info,
@@ -502,34 +541,7 @@ enum rs_status alloc_solve_ex(const double *B, int n, const double *u_min, const
 			at_face_opt = 0;
 			continue;
 		}
-		double alpha = 1.0;
-		int block = -1;
-		for (int j = 0; j < k; j++) {
-			int i = free[j];
-			double a = INFINITY;
-			if (delta[j] < 0.0)
-				a = (u_min[i] - u[i]) / delta[j];
-			else if (delta[j] > 0.0)
-				a = (u_max[i] - u[i]) / delta[j];
-			if (a < alpha) {
-				alpha = a;
-				block = j;
-			}
-		}
-		if (alpha < 0.0)
-			alpha = 0.0;
-		for (int j = 0; j < k; j++)
-			u[free[j]] += alpha * delta[j];
-		if (block >= 0) {
-			int i = free[block];
-			u[i] = delta[block] < 0.0 ? u_min[i] : u_max[i];
-			state[i] = delta[block] < 0.0 ? AT_LO : AT_HI;
-			at_face_opt = 0;
-		} else {
-			at_face_opt = 1;
-		}
-		for (int j = 0; j < k; j++) /* clip rounding */
-			u[free[j]] = fmin(fmax(u[free[j]], u_min[free[j]]), u_max[free[j]]);
+		at_face_opt = box_step(free, k, delta, u_min, u_max, u, state);
 	}
 
 	/* Stage 2: min ||u - p|| subject to A u = A u1 (all dims rows) and the box,
@@ -590,34 +602,7 @@ enum rs_status alloc_solve_ex(const double *B, int n, const double *u_min, const
 			at_face_opt = 0;
 			continue;
 		}
-		double alpha = 1.0;
-		int block = -1;
-		for (int j = 0; j < k; j++) {
-			int i = free[j];
-			double a = INFINITY;
-			if (delta[j] < 0.0)
-				a = (u_min[i] - u[i]) / delta[j];
-			else if (delta[j] > 0.0)
-				a = (u_max[i] - u[i]) / delta[j];
-			if (a < alpha) {
-				alpha = a;
-				block = j;
-			}
-		}
-		if (alpha < 0.0)
-			alpha = 0.0;
-		for (int j = 0; j < k; j++)
-			u[free[j]] += alpha * delta[j];
-		if (block >= 0) {
-			int i = free[block];
-			u[i] = delta[block] < 0.0 ? u_min[i] : u_max[i];
-			state[i] = delta[block] < 0.0 ? AT_LO : AT_HI;
-			at_face_opt = 0;
-		} else {
-			at_face_opt = 1;
-		}
-		for (int j = 0; j < k; j++)
-			u[free[j]] = fmin(fmax(u[free[j]], u_min[free[j]]), u_max[free[j]]);
+		at_face_opt = box_step(free, k, delta, u_min, u_max, u, state);
 	}
 
 	double res2 = 0.0;
