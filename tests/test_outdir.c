@@ -1,4 +1,4 @@
-/* test_outdir.c: report folders that appear whole or not at all (src/outdir.c). */
+/* test_outdir.c: report folders that appear whole or not at all (src/io/outdir.c). */
 #include <dirent.h>
 #include <signal.h>
 #include <stdbool.h>

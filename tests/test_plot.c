@@ -1,4 +1,4 @@
-/* test_plot.c: SVG charts and their CSV data (src/plot.c). */
+/* test_plot.c: SVG charts and their CSV data (src/report/plot.c). */
 #include <dirent.h>
 #include <fcntl.h>
 #include <stdlib.h>
