@@ -86,32 +86,44 @@ const double prop_family_r_R[PROP_FAMILY_NST] = {0.15, 0.20, 0.25, 0.30, 0.35, 0
 		   1.1572, 1.1491, 1.1378, 1.1227, 1.1014, 1.0731, 1.0103, 0.9236, 0.8228}
 
 /* kdecf: KDE Direct's carbon multirotor blades have no published geometry;
- * the APC Thin Electric planform with two global constants fitted on the
- * shipped KDE stand rows (propeller alone, thrust and torque at the measured
- * rpm in the test atmosphere; tools/fit_prop_family.c, `make fit-props`;
- * validated leave-one-propeller-out in doc/prop-model.md). */
-#define KDECF_CHORD_SCALE 0.9308      /* fitted; pitch_scale held at 1 (as published) */
-#define KDECF_PITCH_SCALE 1.0
+ * the APC Thin Electric planform and the default sections with two global
+ * constants fitted on the shipped KDE stand rows (propeller alone, thrust and
+ * torque at the measured rpm in the test atmosphere, least squares pooled;
+ * standprop_family_fit(), printed by tools/fit_prop_family.c, `make
+ * fit-props`; validated leave-one-propeller-out in doc/prop-model.md):
+ *  - chord scale: the fit gives 0.89697 (leave-one-out 0.884-0.917);
+ *  - section drag scale: 1.53591 (leave-one-out 1.436-1.596), the real
+ *    blades' sections (thicker carbon sections, their finish, a lower
+ *    effective Ncrit) against the clean XFOIL Ncrit 6 polars of the default
+ *    sections; without it (chord alone, 0.9308) the model needed 5.6 % too
+ *    little power at the measured thrust, with it +1.5 %;
+ *  - pitch as published (a pitch scale trades against chord along a flat
+ *    valley and made the leave-one-out fits jump, doc/prop-model.md). */
+#define KDECF_CHORD_SCALE 0.8970      /* fitted (standprop_family_fit) */
+#define KDECF_PITCH_SCALE 1.0         /* held: the published pitch */
+#define KDECF_CD_SCALE 1.5359         /* fitted (standprop_family_fit) */
 
 static const struct prop_family families[] = {
-	{"apce", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0,
+	{"apce", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0, 1.0,
 	 "mean of the 9 APC Thin Electric blades measured by UIUC (Brandt & Selig 2011)"},
-	{"apcsf", "apcsf", APCSF_C_R, APCSF_K_P, 1.0, 1.0,
+	{"apcsf", "apcsf", APCSF_C_R, APCSF_K_P, 1.0, 1.0, 1.0,
 	 "mean of the 6 APC Slow Flyer blades measured by UIUC (Brandt & Selig 2011)"},
-	{"apcsp", "apcsp", APCSP_C_R, APCSP_K_P, 1.0, 1.0,
+	{"apcsp", "apcsp", APCSP_C_R, APCSP_K_P, 1.0, 1.0, 1.0,
 	 "mean of the 3 APC Sport blades measured by UIUC (Brandt & Selig 2011)"},
 	/* No APC Multirotor blade is measured in the project's data (UIUC has
 	 * none; APC's PER3 files are computed): the nearest measured APC family,
 	 * the thin-electric blade the MR line is drawn from, is used. */
-	{"apcmr", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0,
+	{"apcmr", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0, 1.0,
 	 "no measured APC MR blade: the APC Thin Electric mean (UIUC), see doc/prop-model.md"},
 	/* Generic injection-moulded (glass-filled nylon / polycarbonate)
 	 * multirotor propellers: no geometry or measurement in the project, so
 	 * the APC MR rule (itself the APC Thin Electric mean). */
-	{"plasticmr", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0,
+	{"plasticmr", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0, 1.0,
 	 "no data: mapped to apcmr (the APC Thin Electric mean), see doc/prop-model.md"},
 	{"kdecf", "apce", APCE_C_R, APCE_K_P, KDECF_CHORD_SCALE, KDECF_PITCH_SCALE,
-	 "APC Thin Electric planform, chord and pitch scales fitted on the KDE Direct stand tables"},
+	 KDECF_CD_SCALE,
+	 "APC Thin Electric planform, chord and section drag scales fitted on the KDE Direct stand "
+	 "tables"},
 };
 
 size_t prop_family_count(void)
@@ -364,6 +376,9 @@ struct prop_model {
 	/* bemt */
 	struct prop_bemt_opts o;
 	struct airfoil *af_in, *af_out;
+	bool af_borrowed;              /* sections owned by the caller (prop_model_create_sections) */
+	double cd_scale;               /* section drag factor: the family's for a generated
+				  * blade, 1 for a measured one */
 	int ne;
 	double r[PROP_MAX_ELEM], dr[PROP_MAX_ELEM], c[PROP_MAX_ELEM];   /* m */
 	double beta[PROP_MAX_ELEM];    /* rad */
@@ -421,9 +436,11 @@ void prop_model_free(struct prop_model *m)
 	if (!m)
 		return;
 	proptab_free(m->tab);
-	if (m->af_out != m->af_in)
-		airfoil_free(m->af_out);
-	airfoil_free(m->af_in);
+	if (!m->af_borrowed) {
+		if (m->af_out != m->af_in)
+			airfoil_free(m->af_out);
+		airfoil_free(m->af_in);
+	}
 	free(m);
 }
 
@@ -467,6 +484,12 @@ static void blend_eval(const struct prop_model *m, int i, double alpha, double r
 			*a = b;
 		}
 	}
+	/* the family's profile-drag factor on the 2-D polar drag, attached
+	 * (XFOIL) and post-stall (Viterna-Corrigan, flat plate) alike, and on
+	 * its minimum cd0, before the stall delay and the BEMT use them; 1 (an
+	 * exact no-op) for a measured blade */
+	a->cd *= m->cd_scale;
+	a->cd0 *= m->cd_scale;
 }
 
 /* Section coefficients of element e at inflow angle phi: the blend of the two
@@ -625,15 +648,15 @@ static double brent(const struct elem *e, double a, double b, double fa, double 
 }
 
 /* The inflow angle of element e: the root of the residual in (0, pi/2].
- * With a guess > 0, a bracket of +-3 deg around it is tried first. */
-static double solve_phi(const struct elem *e, double guess)
+ * With a guess > 0, a bracket of +-half (rad) around it is tried first. */
+static double solve_phi(const struct elem *e, double guess, double half)
 {
 	struct sect s;
 	double F;
 	const double lo = 1e-6, hi = 0.5 * M_PI;
 	if (guess > 0) {
-		double a = guess - 3 * DEG > lo ? guess - 3 * DEG : lo;
-		double b = guess + 3 * DEG < hi ? guess + 3 * DEG : hi;
+		double a = guess - half > lo ? guess - half : lo;
+		double b = guess + half < hi ? guess + half : hi;
 		double ga = residual(e, a, &s, &F), gb = residual(e, b, &s, &F);
 		if (ga < 0 && gb > 0)
 			return brent(e, a, b, ga, gb, 1e-8);
@@ -655,8 +678,15 @@ static double solve_phi(const struct elem *e, double guess)
 	return atan(e->lambda) > lo ? atan(e->lambda) : lo;
 }
 
-static enum rs_status bemt_eval(const struct prop_model *m, const struct atmosphere *atm,
-				double rpm, double v, struct prop_point *out)
+/* Half-width of the bracket tried first around a caller's inflow angle
+ * (prop_eval_warm): wide enough for the change of a fit's step, narrow
+ * enough that Brent's method starts near its answer. */
+#define WARM_BRACKET_RAD (0.5 * DEG)
+
+/* The BEMT at rpm, v; phi (NULL: none) the element inflow angles to start
+ * from, overwritten with the solution. */
+static enum rs_status bemt_solve(const struct prop_model *m, const struct atmosphere *atm,
+				 double rpm, double v, double *phi_io, struct prop_point *out)
 {
 	double n = rpm / 60.0, omega = 2.0 * M_PI * n;
 	double rho = atm->rho_kg_per_m3;
@@ -671,7 +701,7 @@ static enum rs_status bemt_eval(const struct prop_model *m, const struct atmosph
 		e.omega_r = omega * m->r[i];
 		e.lambda = v / e.omega_r;
 		e.swirl = 1.0;
-		double phi = solve_phi(&e, 0.0);
+		double phi = phi_io ? solve_phi(&e, phi_io[i], WARM_BRACKET_RAD) : solve_phi(&e, 0.0, 0.0);
 		if (m->o.re_swirl) {
 			/* second pass: Re and Mach with the swirl of the first solution */
 			residual(&e, phi, &s, &F);
@@ -679,8 +709,10 @@ static enum rs_status bemt_eval(const struct prop_model *m, const struct atmosph
 			double kp = m->sig[i] * ct / (4.0 * F * sp * (cp > 1e-9 ? cp : 1e-9));
 			double sw = 1.0 / (1.0 + kp > 1.0 ? 1.0 + kp : 1.0);
 			e.swirl = sw < 0.5 ? 0.5 : sw;
-			phi = solve_phi(&e, phi);
+			phi = solve_phi(&e, phi, 3 * DEG);
 		}
+		if (phi_io)
+			phi_io[i] = phi;
 		residual(&e, phi, &s, &F);
 		double sp = sin(phi), cp = cos(phi);
 		double cn = s.cl * cp - s.cd * sp, ct = s.cl * sp + s.cd * cp;
@@ -709,6 +741,12 @@ static enum rs_status bemt_eval(const struct prop_model *m, const struct atmosph
 	out->tip_mach = sqrt(vt * vt + v * v) / atm->a_mps;
 	out->stall_fraction = stall / m->span;
 	return RS_OK;
+}
+
+static enum rs_status bemt_eval(const struct prop_model *m, const struct atmosphere *atm,
+				double rpm, double v, struct prop_point *out)
+{
+	return bemt_solve(m, atm, rpm, v, NULL, out);
 }
 
 /* Momentum baseline. Thrust: one blade element at 0.75 R with linear lift
@@ -873,10 +911,20 @@ static double interp(const double *x, const double *y, size_t n, double xi)
 	return y[k] + (xi - x[k]) / (x[k + 1] - x[k]) * (y[k + 1] - y[k]);
 }
 
-struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind,
-					  const char *airfoil_dir,
-					  const struct prop_bemt_opts *opts,
-					  struct rs_error *err)
+void prop_section_ids(const struct prop *p, const struct prop_bemt_opts *o, const char **inner,
+		      const char **outer)
+{
+	static const char def_in[] = "e63_ncrit6", def_out[] = "naca4412_ncrit6"; /* as the defaults */
+	*inner = p->airfoil[0] ? p->airfoil : o ? o->airfoil_inner : def_in;
+	*outer = p->airfoil[0] ? p->airfoil : o ? o->airfoil_outer : def_out;
+}
+
+/* A model of p: its sections loaded from airfoil_dir, or (af_in set) the
+ * caller's, borrowed. */
+static struct prop_model *model_create(const struct prop *p, const char *kind,
+				       const char *airfoil_dir, const struct airfoil *af_in,
+				       const struct airfoil *af_out,
+				       const struct prop_bemt_opts *opts, struct rs_error *err)
 {
 	size_t ng = 0;
 	double *gr = NULL, *gc = NULL, *gb = NULL;
@@ -945,12 +993,18 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 	double c75 = interp(gr, gc, ng, 0.75) * m->R;
 	m->sigma = m->B * c75 / (M_PI * m->R);
 	m->theta75 = interp(gr, gb, ng, 0.75);
-	if (m->ops == &ops_bemt) {
+	m->cd_scale = fam ? fam->cd_scale : 1.0;
+	if (m->ops == &ops_bemt && af_in) {
+		/* borrowed: prop_model_free leaves them to the caller */
+		m->af_borrowed = true;
+		m->af_in = (struct airfoil *)af_in;
+		m->af_out = (struct airfoil *)af_out;
+	} else if (m->ops == &ops_bemt) {
 		struct airfoil_opts ao = {.cd_max = m->o.cd_max,
 					  .low_re = (enum airfoil_low_re)m->o.low_re,
 					  .viterna_start = (enum airfoil_viterna_start)m->o.viterna_start};
-		const char *ain = p->airfoil[0] ? p->airfoil : m->o.airfoil_inner;
-		const char *aout = p->airfoil[0] ? p->airfoil : m->o.airfoil_outer;
+		const char *ain, *aout;
+		prop_section_ids(p, &m->o, &ain, &aout);
 		if (!(m->af_in = airfoil_load_opts(airfoil_dir, ain, &ao, err)))
 			goto fail;
 		if (strcmp(ain, aout) == 0)
@@ -971,14 +1025,37 @@ fail:
 	return NULL;
 }
 
-enum rs_status prop_eval(const struct prop_model *m, const struct atmosphere *atm,
-			 double rpm, double v_axial_mps, struct prop_point *out)
+struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind,
+					  const char *airfoil_dir,
+					  const struct prop_bemt_opts *opts,
+					  struct rs_error *err)
+{
+	return model_create(p, kind, airfoil_dir, NULL, NULL, opts, err);
+}
+
+struct prop_model *prop_model_create_sections(const struct prop *p,
+					      const struct airfoil *inner,
+					      const struct airfoil *outer,
+					      const struct prop_bemt_opts *opts,
+					      struct rs_error *err)
+{
+	if (!inner || !outer) {
+		rs_error_set(err, RS_EINVAL, NULL, 0, 0, "prop %s: no sections given", p->id);
+		return NULL;
+	}
+	return model_create(p, "bemt", NULL, inner, outer, opts, err);
+}
+
+static enum rs_status eval_any(const struct prop_model *m, const struct atmosphere *atm,
+			       double rpm, double v_axial_mps, double *phi, struct prop_point *out)
 {
 	memset(out, 0, sizeof *out);
 	if (!(rpm > 0) || !isfinite(rpm) || !(v_axial_mps >= 0) || !isfinite(v_axial_mps) ||
 	    !(atm->rho_kg_per_m3 > 0) || !(atm->mu_Pa_s > 0) || !(atm->a_mps > 0))
 		return RS_EINVAL;
-	enum rs_status st = m->ops->eval(m, atm, rpm, v_axial_mps, out);
+	enum rs_status st = phi && m->ops == &ops_bemt
+		? bemt_solve(m, atm, rpm, v_axial_mps, phi, out)
+		: m->ops->eval(m, atm, rpm, v_axial_mps, out);
 	double *f[] = {&out->J, &out->ct, &out->cp, &out->thrust_N, &out->torque_Nm,
 		       &out->power_W, &out->efficiency, &out->figure_of_merit,
 		       &out->tip_mach, &out->stall_fraction};
@@ -986,4 +1063,17 @@ enum rs_status prop_eval(const struct prop_model *m, const struct atmosphere *at
 		if (!isfinite(*f[k]))
 			*f[k] = 0;
 	return st;
+}
+
+enum rs_status prop_eval(const struct prop_model *m, const struct atmosphere *atm,
+			 double rpm, double v_axial_mps, struct prop_point *out)
+{
+	return eval_any(m, atm, rpm, v_axial_mps, NULL, out);
+}
+
+enum rs_status prop_eval_warm(const struct prop_model *m, const struct atmosphere *atm,
+			      double rpm, double v_axial_mps, double *phi_rad,
+			      struct prop_point *out)
+{
+	return eval_any(m, atm, rpm, v_axial_mps, phi_rad, out);
 }

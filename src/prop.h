@@ -55,6 +55,7 @@ struct prop_point {
 
 struct prop_model;
 struct prop_family;
+struct airfoil;
 
 /* Choices of the BEMT model (prop_bemt_opts_default() gives the documented
  * default; the validation compares variants with these). */
@@ -105,6 +106,24 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 					  const struct prop_bemt_opts *opts,
 					  struct rs_error *err);
 
+/* The section ids a BEMT model of p uses with options o (NULL = defaults):
+ * p's own `airfoil` for both when set, else o's inner and outer sections.
+ * The pointers are into p or o. */
+void prop_section_ids(const struct prop *p, const struct prop_bemt_opts *o, const char **inner,
+		      const char **outer);
+
+/* prop_model_create_opts() with sections already loaded (e.g. one load
+ * shared by many models): inner and outer must be the sections
+ * prop_section_ids() names, loaded with the airfoil options of opts
+ * (cd_max, low_re, viterna_start). The model borrows them: the caller keeps
+ * them alive until prop_model_free() and frees them after. Only for "bemt"
+ * (NULL kind); the result is the same, bit for bit, as loading them. */
+struct prop_model *prop_model_create_sections(const struct prop *p,
+					      const struct airfoil *inner,
+					      const struct airfoil *outer,
+					      const struct prop_bemt_opts *opts,
+					      struct rs_error *err);
+
 /* Blade geometry of a model (r/R, c/R, beta in rad at the element midpoints);
  * returns the element count, 0 for models without blade elements. */
 int prop_model_geometry(const struct prop_model *m, const double **r_R,
@@ -117,9 +136,11 @@ int prop_model_geometry(const struct prop_model *m, const double **r_R,
  * c/R = chord_scale * c_R(r/R) and blade angle
  * tan beta = pitch_scale * k_P(r/R) * P / (2 pi r), with c_R and k_P (local
  * geometric pitch over nominal pitch) tabulated at PROP_FAMILY_NST stations
- * r/R = 0.15, 0.20, ..., 1.00 (prop_family_r_R) and interpolated linearly.
- * The table is in prop.c, each family with its source; an unknown family
- * gets PROP_FAMILY_DEFAULT. */
+ * r/R = 0.15, 0.20, ..., 1.00 (prop_family_r_R) and interpolated linearly;
+ * the default sections' 2-D drag coefficient cd (attached and post-stall)
+ * times cd_scale at every element of the generated blade. The table is in
+ * prop.c, each family with its source; an unknown family gets
+ * PROP_FAMILY_DEFAULT. */
 #define PROP_FAMILY_NST 18
 #define PROP_FAMILY_DEFAULT "apce"     /* the best-measured family (9 UIUC blades) */
 struct prop_family {
@@ -129,6 +150,9 @@ struct prop_family {
 	double k_P[PROP_FAMILY_NST];   /* local geometric pitch / nominal pitch */
 	double chord_scale;            /* multiplies c_R (1 = the members' mean) */
 	double pitch_scale;            /* multiplies k_P (1 = the members' mean) */
+	double cd_scale;               /* multiplies the section drag coefficient cd of the
+				  * generated blade's elements (1 = the clean XFOIL
+				  * polars of the default sections) */
 	const char *source;            /* where the numbers come from (static text) */
 };
 extern const double prop_family_r_R[PROP_FAMILY_NST];
@@ -182,5 +206,15 @@ const struct proptab *prop_model_table(const struct prop_model *m);
  * inflow) in the given atmosphere. Always returns finite numbers. */
 enum rs_status prop_eval(const struct prop_model *m, const struct atmosphere *atm,
 			 double rpm, double v_axial_mps, struct prop_point *out);
+
+/* prop_eval() for many evaluations at nearby conditions (a fit's steps and
+ * finite differences): phi_rad[] holds one inflow angle (rad) per blade
+ * element (the count of prop_model_geometry()), the guess each element's
+ * root search starts from (<= 0: none, the search of prop_eval()), and the
+ * solution on return. The answer is prop_eval()'s to the solver's tolerance
+ * (1e-8 rad in phi), not bit for bit. Models without elements ignore phi. */
+enum rs_status prop_eval_warm(const struct prop_model *m, const struct atmosphere *atm,
+			      double rpm, double v_axial_mps, double *phi_rad,
+			      struct prop_point *out);
 
 #endif

@@ -9,6 +9,15 @@
  * mean are pooled over rows, overall and per propeller. This isolates the
  * propeller from the motor and ESC models.
  *
+ * Power at thrust (standprop_validate_power): on the rows with both
+ * figures, the rpm at which the model gives the measured thrust (same
+ * atmosphere), and the model's shaft power there against measured torque x
+ * measured omega, e = model/measured - 1: the power a builder is told a
+ * thrust costs (hover power, flight time).
+ *
+ * The rows are evaluated in parallel (OpenMP), each into its own slot, and
+ * summed in row order: the figures do not depend on the thread count.
+ *
  * Ownership: standprop_validate() fills a summary whose per-propeller array
  * the caller releases with standprop_summary_free().
  */
@@ -26,6 +35,8 @@ struct standprop_stats {
 	size_t n_thrust, n_torque;         /* rows in each figure */
 	double thrust_rms, thrust_mean;    /* relative, 0.05 = 5 % */
 	double torque_rms, torque_mean;
+	size_t n_power;                    /* power at thrust (0 unless asked for) */
+	double power_rms, power_mean;
 };
 
 struct standprop_prop {
@@ -54,13 +65,25 @@ enum rs_status standprop_validate(const struct stand *s, const struct planet *ea
 				  struct standprop_summary *out, struct rs_error *err);
 void standprop_summary_free(struct standprop_summary *s);
 
-/* The fit of a family's constant on the stand rows (doc/prop-model.md):
- * the chord scale over the family's planform (pitch as published), least
- * squares of the thrust and torque relative errors pooled over the rows of
- * the family's propellers (torque rows as above), NLopt BOBYQA on
- * [0.5, 2]. Rows of `skip` (NULL: none) are left out. *out is the family
- * record with the fitted chord_scale; *evals (may be NULL) the model runs.
- * RS_ENOTFOUND when the family is not in the table or has no rows. */
+/* standprop_validate() plus the power at the measured thrust (n_power,
+ * power_rms, power_mean; the rows with measured thrust > 0 and torque >=
+ * STAND_TORQUE_MIN_NM). About four times the model runs. RS_ESOLVE when the
+ * model cannot reach a row's thrust. */
+enum rs_status standprop_validate_power(const struct stand *s, const struct planet *earth,
+					const char *airfoil_dir,
+					const struct prop_bemt_opts *opts,
+					standprop_filter *filter, void *ctx,
+					struct standprop_summary *out, struct rs_error *err);
+
+/* The fit of a family's constants on the stand rows (doc/prop-model.md):
+ * the chord scale over the family's planform and the section drag scale
+ * (pitch as published), least squares of the thrust and torque relative
+ * errors pooled over the rows of the family's propellers (torque rows as
+ * above), NLopt BOBYQA on chord [0.5, 2] x cd [0.5, 4]. Rows of `skip`
+ * (NULL: none) are left out. *out is the family record with the fitted
+ * chord_scale and cd_scale; *evals (may be NULL) the passes over the rows.
+ * The sections are loaded once per call. RS_ENOTFOUND when the family is
+ * not in the table or has no rows. */
 enum rs_status standprop_family_fit(const struct stand *s, const struct planet *earth,
 				    const char *airfoil_dir, const char *family,
 				    const struct prop *skip, struct prop_family *out, int *evals,

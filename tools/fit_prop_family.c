@@ -7,12 +7,15 @@
  *     the table of prop.c; then each member predicted from the mean of the
  *     others (leave one out) against its UIUC static CT and CP, next to the
  *     same member with its measured geometry.
- *  2. KDE carbon (kdecf): the chord scale and pitch scale over the APC Thin
- *     Electric planform, fitted (NLopt BOBYQA) on the KDE stand rows, the
- *     propeller alone at the measured rpm in the test atmosphere, least
- *     squares of the thrust and torque relative errors pooled; then each
- *     propeller (diameter x pitch x blades) left out, the constants refitted
- *     on the others and the left-out one predicted.
+ *  2. KDE carbon (kdecf): the chord scale and section drag scale over the
+ *     APC Thin Electric planform, fitted by the library
+ *     (standprop_family_fit) on the KDE stand rows, the propeller alone at
+ *     the measured rpm in the test atmosphere, least squares of the thrust
+ *     and torque relative errors pooled; then each propeller (diameter x
+ *     pitch x blades) left out, the constants refitted on the others and the
+ *     left-out one predicted; thrust, torque and the power at the measured
+ *     thrust. Then, for comparison (not with FIT_PROPS_FAST), the chord
+ *     alone and the chord with the pitch, by BOBYQA.
  *
  * Usage: fit_prop_family [DATA_DIR]   (default "data"; the tables at ..)
  */
@@ -220,7 +223,13 @@ static int apc_family(const char *fam, const struct prop *props, size_t n, const
 	return 0;
 }
 
-/* ---- kdecf: two constants on the stand rows ---------------------------- */
+/* ---- kdecf: constants on the stand rows --------------------------------
+ *
+ * x = (chord scale, pitch scale, section drag scale). The shipped rule is
+ * the library's fit of chord and drag (standprop_family_fit, Gauss-Newton);
+ * for comparison the tool fits other subsets with NLopt BOBYQA: the chord
+ * alone (the rule shipped before), chord and pitch, and chord and drag
+ * again from (1, 1, 1) to a tight tolerance, as a check on the library. */
 
 struct fit {
 	const struct stand *stand;
@@ -228,44 +237,57 @@ struct fit {
 	const char *afdir;
 	const struct prop *skip;           /* left out (NULL: none) */
 	const struct prop *only;           /* evaluated alone (NULL: all) */
+	int mask;                          /* which of x are fitted: 1 chord, 2 pitch, 4 cd */
+	double x[3];                       /* the full constant vector */
 	int evals;
 };
+
+#define FIT_CHORD 1
+#define FIT_PITCH 2
+#define FIT_CD 4
 
 static int fit_filter(const struct prop *p, void *ctx)
 {
 	const struct fit *f = ctx;
-	if (strcmp(p->family, STAND_PROP_FAMILY) != 0)
+	if (strcmp(p->family, STAND_PROP_FAMILY) != 0 || p->geometry[0])
 		return 0;
 	if (f->only)
 		return p == f->only;
 	return p != f->skip;
 }
 
-/* The stand figures with chord scale x[0], pitch scale x[1]. */
-static int stand_eval(struct fit *f, const double *x, struct standprop_summary *out)
+/* The stand figures (with power at thrust when `power`) at constants x. */
+static int stand_eval(struct fit *f, const double *x, int power, struct standprop_summary *out)
 {
 	struct prop_family fam = *prop_family_find(STAND_PROP_FAMILY);
 	struct prop_bemt_opts o;
 	struct rs_error err = {0};
 	fam.chord_scale = x[0];
 	fam.pitch_scale = x[1];
+	fam.cd_scale = x[2];
 	prop_bemt_opts_default(&o);
 	o.family = &fam;
-	if (standprop_validate(f->stand, f->earth, f->afdir, &o, fit_filter, f, out, &err)) {
+	enum rs_status st = power
+		? standprop_validate_power(f->stand, f->earth, f->afdir, &o, fit_filter, f, out, &err)
+		: standprop_validate(f->stand, f->earth, f->afdir, &o, fit_filter, f, out, &err);
+	if (st) {
 		fprintf(stderr, "fit_prop_family: %s\n", err.msg);
 		return -1;
 	}
 	return 0;
 }
 
-static double objective(unsigned n, const double *x, double *grad, void *data)
+static double objective(unsigned n, const double *xa, double *grad, void *data)
 {
-	(void)n;
 	(void)grad;
 	struct fit *f = data;
 	struct standprop_summary s;
+	double x[3] = {f->x[0], f->x[1], f->x[2]};
+	for (int k = 0, j = 0; k < 3 && j < (int)n; k++)
+		if (f->mask & (1 << k))
+			x[k] = xa[j++];
 	f->evals++;
-	if (stand_eval(f, x, &s))
+	if (stand_eval(f, x, 0, &s))
 		return HUGE_VAL;
 	const struct standprop_stats *a = &s.all;
 	double sse = (double)a->n_thrust * a->thrust_rms * a->thrust_rms +
@@ -273,139 +295,170 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 	double v = sse / (double)(a->n_thrust + a->n_torque);
 	standprop_summary_free(&s);
 	if (getenv("FIT_PROPS_TRACE"))
-		fprintf(stderr, "  %.4f %.4f -> %.6g\n", x[0], x[1], v);
+		fprintf(stderr, "  %.4f %.4f %.4f -> %.8g\n", x[0], x[1], x[2], v);
 	return v;
 }
 
-/* The objective over the chord scale alone, the pitch scale held at 1. */
-static double objective1(unsigned n, const double *x, double *grad, void *data)
+/* BOBYQA on the constants of f->mask from 1; the result into x[3]. */
+static int fit_bobyqa(struct fit *f, double xtol, double *x)
 {
-	double xx[2] = {x[0], 1.0};
-	(void)n;
-	return objective(2, xx, grad, data);
-}
-
-/* Fit npar constants: 1 = chord scale (pitch as published), 2 = both. */
-static int fit_constants(struct fit *f, int npar, double *x)
-{
-	nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)npar);
-	double lb[2] = {0.5, 0.6}, ub[2] = {2.0, 1.6}, step[2] = {0.05, 0.05}, minf;
-	int ok = opt != NULL;
-	x[0] = 1.0;
-	x[1] = 1.0;
-	ok = ok && nlopt_set_min_objective(opt, npar == 1 ? objective1 : objective, f) >= 0;
-	ok = ok && nlopt_set_lower_bounds(opt, lb) >= 0 && nlopt_set_upper_bounds(opt, ub) >= 0 &&
-	     nlopt_set_initial_step(opt, step) >= 0 && nlopt_set_xtol_abs1(opt, 1e-4) >= 0 &&
-	     nlopt_set_maxeval(opt, 200) >= 0;
-	nlopt_result r = ok ? nlopt_optimize(opt, x, &minf) : NLOPT_FAILURE;
+	static const double lb3[3] = {0.5, 0.6, 0.5}, ub3[3] = {2.0, 1.6, 4.0};
+	static const double st3[3] = {0.05, 0.05, 0.1};
+	double xa[3], lb[3], ub[3], step[3], minf;
+	unsigned n = 0;
+	f->x[0] = f->x[1] = f->x[2] = 1.0;
+	for (int k = 0; k < 3; k++)
+		if (f->mask & (1 << k)) {
+			xa[n] = 1.0;
+			lb[n] = lb3[k];
+			ub[n] = ub3[k];
+			step[n++] = st3[k];
+		}
+	nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, n);
+	int ok = opt && nlopt_set_min_objective(opt, objective, f) >= 0 &&
+		 nlopt_set_lower_bounds(opt, lb) >= 0 && nlopt_set_upper_bounds(opt, ub) >= 0 &&
+		 nlopt_set_initial_step(opt, step) >= 0 && nlopt_set_xtol_abs1(opt, xtol) >= 0 &&
+		 nlopt_set_maxeval(opt, 400) >= 0;
+	nlopt_result r = ok ? nlopt_optimize(opt, xa, &minf) : NLOPT_FAILURE;
 	nlopt_destroy(opt);
 	if (r < 0) {
 		fprintf(stderr, "fit_prop_family: NLopt BOBYQA failed (%d)\n", (int)r);
 		return -1;
 	}
+	for (int k = 0, j = 0; k < 3; k++)
+		x[k] = (f->mask & (1 << k)) ? xa[j++] : 1.0;
 	return 0;
 }
 
+/* The constants of rule `mask` fitted without `skip` (NULL: on every row):
+ * chord and drag by the library, the others by BOBYQA. */
+static int fit_rule(const struct stand *stand, const struct planet *earth, const char *afdir,
+		    int mask, const struct prop *skip, double *x, int *evals)
+{
+	if (mask == (FIT_CHORD | FIT_CD)) {
+		struct prop_family lf;
+		struct rs_error err = {0};
+		if (standprop_family_fit(stand, earth, afdir, STAND_PROP_FAMILY, skip, &lf, evals,
+					 &err)) {
+			fprintf(stderr, "fit_prop_family: %s\n", err.msg);
+			return -1;
+		}
+		x[0] = lf.chord_scale;
+		x[1] = lf.pitch_scale;
+		x[2] = lf.cd_scale;
+		return 0;
+	}
+	struct fit f = {.stand = stand, .earth = earth, .afdir = afdir, .skip = skip, .mask = mask};
+	int rc = fit_bobyqa(&f, 1e-4, x);
+	if (evals)
+		*evals = f.evals;
+	return rc;
+}
+
 struct pool {
-	size_t nt, nq;
-	double t1, t2, q1, q2;
+	size_t nt, nq, np;
+	double t1, t2, q1, q2, p1, p2;
 };
 
 static void pool_add(struct pool *p, const struct standprop_stats *s)
 {
 	p->nt += s->n_thrust;
 	p->nq += s->n_torque;
+	p->np += s->n_power;
 	p->t1 += (double)s->n_thrust * s->thrust_mean;
 	p->t2 += (double)s->n_thrust * s->thrust_rms * s->thrust_rms;
 	p->q1 += (double)s->n_torque * s->torque_mean;
 	p->q2 += (double)s->n_torque * s->torque_rms * s->torque_rms;
+	p->p1 += (double)s->n_power * s->power_mean;
+	p->p2 += (double)s->n_power * s->power_rms * s->power_rms;
 }
 
 static void stats_line(const char *label, const struct standprop_stats *s)
 {
-	printf("  %-22s thrust rms %5.1f %% mean %+5.1f %% (%3zu)   torque rms %5.1f %% mean %+5.1f %% (%3zu)\n",
+	printf("  %-26s thrust %5.1f %+5.1f %% (%zu)  torque %5.1f %+5.1f %% (%zu)  "
+	       "power at thrust %5.1f %+5.1f %% (%zu)\n",
 	       label, 100 * s->thrust_rms, 100 * s->thrust_mean, s->n_thrust,
-	       100 * s->torque_rms, 100 * s->torque_mean, s->n_torque);
+	       100 * s->torque_rms, 100 * s->torque_mean, s->n_torque, 100 * s->power_rms,
+	       100 * s->power_mean, s->n_power);
 }
 
 static void pool_line(const char *label, const struct pool *p)
 {
+	double nt = (double)(p->nt ? p->nt : 1), nq = (double)(p->nq ? p->nq : 1);
+	double np = (double)(p->np ? p->np : 1);
 	struct standprop_stats s = {
-		.n_thrust = p->nt, .n_torque = p->nq,
-		.thrust_rms = sqrt(p->t2 / (double)(p->nt ? p->nt : 1)),
-		.thrust_mean = p->t1 / (double)(p->nt ? p->nt : 1),
-		.torque_rms = sqrt(p->q2 / (double)(p->nq ? p->nq : 1)),
-		.torque_mean = p->q1 / (double)(p->nq ? p->nq : 1)};
+		.n_thrust = p->nt, .n_torque = p->nq, .n_power = p->np,
+		.thrust_rms = sqrt(p->t2 / nt), .thrust_mean = p->t1 / nt,
+		.torque_rms = sqrt(p->q2 / nq), .torque_mean = p->q1 / nq,
+		.power_rms = sqrt(p->p2 / np), .power_mean = p->p1 / np};
 	stats_line(label, &s);
 }
 
+static const char *rule_name(int mask)
+{
+	switch (mask) {
+	case FIT_CHORD: return "chord scale (pitch as published, cd x1)";
+	case FIT_CHORD | FIT_PITCH: return "chord and pitch scales (cd x1)";
+	default: return "chord and section drag scales (pitch as published; the library's fit)";
+	}
+}
+
+/* One rule: fitted on every row, then each propeller left out. */
 static int kdecf(const struct stand *stand, const struct planet *earth, const char *afdir,
-		 int npar)
+		 int mask)
 {
 	struct fit f = {.stand = stand, .earth = earth, .afdir = afdir};
 	struct standprop_summary s0, s1;
-	double one[2] = {1.0, 1.0}, x[2];
-	printf("\nfamily %s on the KDE stand rows (propeller alone, measured rpm, test atmosphere), "
-	       "%s\n", STAND_PROP_FAMILY,
-	       npar == 1 ? "chord scale fitted, pitch as published" : "chord and pitch scales fitted");
-	if (stand_eval(&f, one, &s0))
+	double one[3] = {1.0, 1.0, 1.0}, x[3], lo[3] = {9, 9, 9}, hi[3] = {0, 0, 0};
+	int evals = 0;
+	printf("\nfamily %s on the KDE stand rows (propeller alone, measured rpm, test atmosphere): "
+	       "%s\n", STAND_PROP_FAMILY, rule_name(mask));
+	if (stand_eval(&f, one, 1, &s0) || fit_rule(stand, earth, afdir, mask, NULL, x, &evals) ||
+	    stand_eval(&f, x, 1, &s1))
 		return -1;
-	if (npar == 1) {
-		struct prop_family lf;
-		struct rs_error err = {0};
-		if (standprop_family_fit(stand, earth, afdir, STAND_PROP_FAMILY, NULL, &lf, &f.evals,
-					 &err)) {
-			fprintf(stderr, "fit_prop_family: %s\n", err.msg);
-			return -1;
-		}
-		x[0] = lf.chord_scale;
-		x[1] = 1.0;
-	} else if (fit_constants(&f, npar, x)) {
-		return -1;
-	}
-	if (stand_eval(&f, x, &s1))
-		return -1;
-	printf("  fitted: chord_scale %.4f, pitch_scale %.4f (%d evaluations)\n", x[0], x[1],
-	       f.evals);
-	stats_line("APC E planform (1, 1)", &s0.all);
+	printf("  fitted: chord_scale %.4f, pitch_scale %.4f, cd_scale %.4f (%d passes)\n", x[0],
+	       x[1], x[2], evals);
+	stats_line("APC E planform (1, 1, 1)", &s0.all);
 	stats_line("fitted", &s1.all);
 	struct pool loo = {0};
-	printf("  %-22s %-34s %-34s %s\n", "propeller", "APC E planform thrust/torque mean",
-	       "fitted thrust rms/mean, torque", "leave-one-out constants, thrust rms/mean, torque");
+	printf("  %-20s %-9s %-36s %s\n", "propeller", "rows T/Q", "fitted thrust, torque, power (rms mean %)",
+	       "leave-one-out: constants; thrust, torque, power (rms mean %)");
 	for (size_t k = 0; k < s1.nprops; k++) {
 		const struct prop *p = s1.props[k].prop;
-		struct fit fl = {.stand = stand, .earth = earth, .afdir = afdir, .skip = p};
 		struct fit fo = {.stand = stand, .earth = earth, .afdir = afdir, .only = p};
 		struct standprop_summary sl;
-		double xl[2];
-		if (npar == 1) { /* the library's fit, as the shipped constant */
-			struct prop_family lf;
-			struct rs_error err = {0};
-			if (standprop_family_fit(stand, earth, afdir, STAND_PROP_FAMILY, p, &lf, NULL,
-						 &err)) {
-				fprintf(stderr, "fit_prop_family: %s\n", err.msg);
-				return -1;
-			}
-			xl[0] = lf.chord_scale;
-			xl[1] = 1.0;
-			(void)fl;
-		} else if (fit_constants(&fl, npar, xl)) {
+		double xl[3];
+		if (fit_rule(stand, earth, afdir, mask, p, xl, NULL) || stand_eval(&fo, xl, 1, &sl))
 			return -1;
+		for (int j = 0; j < 3; j++) {
+			lo[j] = fmin(lo[j], xl[j]);
+			hi[j] = fmax(hi[j], xl[j]);
 		}
-		if (stand_eval(&fo, xl, &sl))
-			return -1;
-		const struct standprop_stats *a = &s0.props[k].s, *b = &s1.props[k].s, *c = &sl.all;
-		printf("  %-22s %+6.1f %% %+6.1f %%                  %5.1f %+6.1f, %5.1f %+6.1f %%       "
-		       "%.3f %.3f: %5.1f %+6.1f, %5.1f %+6.1f %% (%zu/%zu rows)\n",
-		       p->id, 100 * a->thrust_mean, 100 * a->torque_mean, 100 * b->thrust_rms,
-		       100 * b->thrust_mean, 100 * b->torque_rms, 100 * b->torque_mean, xl[0], xl[1],
-		       100 * c->thrust_rms, 100 * c->thrust_mean, 100 * c->torque_rms,
-		       100 * c->torque_mean, c->n_thrust, c->n_torque);
+		const struct standprop_stats *b = &s1.props[k].s, *c = &sl.all;
+		printf("  %-20s %3zu/%-3zu  %4.1f %+5.1f, %4.1f %+5.1f, %4.1f %+5.1f    "
+		       "%.3f %.3f %.3f; %4.1f %+5.1f, %4.1f %+5.1f, %4.1f %+5.1f\n",
+		       p->id, b->n_thrust, b->n_torque, 100 * b->thrust_rms, 100 * b->thrust_mean,
+		       100 * b->torque_rms, 100 * b->torque_mean, 100 * b->power_rms,
+		       100 * b->power_mean, xl[0], xl[1], xl[2], 100 * c->thrust_rms,
+		       100 * c->thrust_mean, 100 * c->torque_rms, 100 * c->torque_mean,
+		       100 * c->power_rms, 100 * c->power_mean);
 		pool_add(&loo, c);
 		standprop_summary_free(&sl);
 		fflush(stdout);
 	}
 	pool_line("leave-one-out, pooled", &loo);
+	printf("  leave-one-out constants: chord %.4f-%.4f, pitch %.4f-%.4f, cd %.4f-%.4f\n", lo[0],
+	       hi[0], lo[1], hi[1], lo[2], hi[2]);
+	if (mask == (FIT_CHORD | FIT_CD)) { /* the library against BOBYQA to a tight tolerance */
+		struct fit fb = {.stand = stand, .earth = earth, .afdir = afdir,
+				 .mask = FIT_CHORD | FIT_CD};
+		double xb[3];
+		if (fit_bobyqa(&fb, 1e-6, xb))
+			return -1;
+		printf("  check: BOBYQA from (1, 1) to 1e-6: chord %.5f, cd %.5f (%d passes); "
+		       "library - BOBYQA %+.1e, %+.1e\n", xb[0], xb[2], fb.evals, x[0] - xb[0],
+		       x[2] - xb[2]);
+	}
 	standprop_summary_free(&s0);
 	standprop_summary_free(&s1);
 	return 0;
@@ -445,8 +498,10 @@ int main(int argc, char **argv)
 			fprintf(stderr, "fit_prop_family: %s\n", err.msg);
 			goto done;
 		}
-		/* the shipped rule first (one constant), then two for comparison */
-		if (kdecf(stand, earth, afdir, 1) || (!getenv("FIT_PROPS_FAST") && kdecf(stand, earth, afdir, 2)))
+		/* the shipped rule first, then the others for comparison */
+		if (kdecf(stand, earth, afdir, FIT_CHORD | FIT_CD) ||
+		    (!getenv("FIT_PROPS_FAST") && (kdecf(stand, earth, afdir, FIT_CHORD) ||
+						   kdecf(stand, earth, afdir, FIT_CHORD | FIT_PITCH))))
 			goto done;
 	}
 	rc = 0;
