@@ -1,6 +1,7 @@
 /* test_prop.c: propeller table, BEMT and momentum models: physics cross-checks
  * (momentum theory's ideal power, density scaling, climb), generated
- * geometry, strict loading of propellers.csv and geometry files. */
+ * geometry, shared sections and warm-started evaluations, strict loading of
+ * propellers.csv and geometry files. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -215,6 +216,67 @@ static void test_generated_geometry(void **state)
 	}
 }
 
+/* Sections loaded once and shared (prop_model_create_sections, as the
+ * stand fit does) give the model of prop_model_create bit for bit, for
+ * every propeller (measured, generated, own airfoil); and a warm start
+ * (prop_eval_warm) gives prop_eval's answer to the solver's tolerance, bit
+ * for bit when no guess is given, and returns the inflow angles it found. */
+static void test_shared_sections_and_warm(void **state)
+{
+	(void)state;
+	struct atmosphere atm;
+	sea_level(&atm);
+	struct prop_bemt_opts o;
+	struct airfoil_opts ao;
+	prop_bemt_opts_default(&o);
+	airfoil_opts_default(&ao);
+	for (size_t i = 0; i < nprops; i++) {
+		const struct prop *p = &props[i];
+		struct rs_error err = {0};
+		const char *ain, *aout;
+		prop_section_ids(p, &o, &ain, &aout);
+		assert_string_equal(ain, p->airfoil[0] ? p->airfoil : o.airfoil_inner);
+		assert_string_equal(aout, p->airfoil[0] ? p->airfoil : o.airfoil_outer);
+		struct airfoil *fi = airfoil_load_opts(AFDIR, ain, &ao, &err);
+		struct airfoil *fo = airfoil_load_opts(AFDIR, aout, &ao, &err);
+		assert_non_null(fi);
+		assert_non_null(fo);
+		struct prop_model *a = model(p, "bemt");
+		struct prop_model *b = prop_model_create_sections(p, fi, fo, &o, &err);
+		assert_non_null(b);
+		static const double rv[][2] = {{4000, 0}, {7000, 0}, {6000, 10}};
+		for (size_t k = 0; k < 3; k++) {
+			struct prop_point pa, pb, pw, p0;
+			double phi[PROP_MAX_ELEM] = {0};
+			assert_int_equal(prop_eval(a, &atm, rv[k][0], rv[k][1], &pa), RS_OK);
+			assert_int_equal(prop_eval(b, &atm, rv[k][0], rv[k][1], &pb), RS_OK);
+			assert_memory_equal(&pa, &pb, sizeof pa);
+			/* no guess: prop_eval exactly; the angles come back */
+			assert_int_equal(prop_eval_warm(b, &atm, rv[k][0], rv[k][1], phi, &p0), RS_OK);
+			assert_memory_equal(&pa, &p0, sizeof pa);
+			const double *r_R, *c_R, *beta;
+			int ne = prop_model_geometry(b, &r_R, &c_R, &beta);
+			for (int j = 0; j < ne; j++)
+				assert_true(phi[j] > 0 && phi[j] <= PI / 2);
+			/* from those angles at 3 % more rpm: the cold answer there */
+			struct prop_point pc;
+			prop_eval(b, &atm, 1.03 * rv[k][0], rv[k][1], &pc);
+			prop_eval_warm(b, &atm, 1.03 * rv[k][0], rv[k][1], phi, &pw);
+			assert_close(pw.thrust_N, pc.thrust_N, 1e-7, 1e-9);
+			assert_close(pw.torque_Nm, pc.torque_Nm, 1e-7, 1e-9);
+		}
+		prop_model_free(a);
+		prop_model_free(b);
+		/* the sections outlive the model that borrowed them */
+		assert_string_equal(airfoil_id(fi), ain);
+		airfoil_free(fi);
+		airfoil_free(fo);
+	}
+	struct rs_error err = {0};
+	assert_null(prop_model_create_sections(&props[0], NULL, NULL, &o, &err));
+	assert_int_equal(err.status, RS_EINVAL);
+}
+
 static void test_momentum_model(void **state)
 {
 	(void)state;
@@ -379,6 +441,7 @@ int main(void)
 		cmocka_unit_test(test_density_scaling),
 		cmocka_unit_test(test_climb),
 		cmocka_unit_test(test_generated_geometry),
+		cmocka_unit_test(test_shared_sections_and_warm),
 		cmocka_unit_test(test_momentum_model),
 		cmocka_unit_test(test_eval_domain),
 		cmocka_unit_test(test_bemt_variants),
