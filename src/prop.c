@@ -99,9 +99,9 @@ const double prop_family_r_R[PROP_FAMILY_NST] = {0.15, 0.20, 0.25, 0.30, 0.35, 0
  *    little power at the measured thrust, with it +1.5 %;
  *  - pitch as published (a pitch scale trades against chord along a flat
  *    valley and made the leave-one-out fits jump, doc/prop-model.md). */
-#define KDECF_CHORD_SCALE 0.8970      /* fitted (standprop_family_fit) */
+#define KDECF_CHORD_SCALE 0.89697     /* fitted (standprop_family_fit) */
 #define KDECF_PITCH_SCALE 1.0         /* held: the published pitch */
-#define KDECF_CD_SCALE 1.5359         /* fitted (standprop_family_fit) */
+#define KDECF_CD_SCALE 1.53591        /* fitted (standprop_family_fit) */
 
 static const struct prop_family families[] = {
 	{"apce", "apce", APCE_C_R, APCE_K_P, 1.0, 1.0, 1.0,

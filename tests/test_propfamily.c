@@ -125,9 +125,9 @@ static void test_apc_means(void **state)
 		assert_memory_equal(f->c_R, e->c_R, sizeof e->c_R);
 		assert_memory_equal(f->k_P, e->k_P, sizeof e->k_P);
 		assert_close(f->pitch_scale, 1.0, 0, 0);
-		assert_close(f->cd_scale, i < 2 ? 1.0 : 1.5359, 0, 0);
+		assert_close(f->cd_scale, i < 2 ? 1.0 : 1.53591, 0, 0);
 	}
-	assert_close(prop_family_find("kdecf")->chord_scale, 0.8970, 0, 0);
+	assert_close(prop_family_find("kdecf")->chord_scale, 0.89697, 0, 0);
 }
 
 /* cd_scale = 1 changes nothing: CT and CP of a generated 0.3 m x 0.12 m
@@ -321,7 +321,7 @@ static int only_kdecf(const struct prop *p, void *ctx)
  * 2 %, torque RMS <= 8 %) are NOT met by any D x P rule: the same propeller
  * on different motors differs by 5.3 % RMS in thrust at the same rpm, and
  * the 12.5x4.3 blades give 25 % less CT than the 15.5x5.3 at the same P/D.
- * So this pins what the fitted rule (chord 0.8970, section drag 1.5359)
+ * So this pins what the fitted rule (chord 0.89697, section drag 1.53591)
  * reaches, to 0.1 point: thrust 10.8 % RMS, mean -1.0 %; torque 9.3 %, mean
  * -0.9 %; power at the measured thrust 9.2 %, mean +1.5 % (1399 / 1146 /
  * 1146 rows); and the APC E planform (chord and drag scale 1: thrust 13.6 %,
