@@ -79,10 +79,13 @@ enum rs_status standprop_validate_power(const struct stand *s, const struct plan
  * the chord scale over the family's planform and the section drag scale
  * (pitch as published), least squares of the thrust and torque relative
  * errors pooled over the rows of the family's propellers (torque rows as
- * above), NLopt BOBYQA on chord [0.5, 2] x cd [0.5, 4]. Rows of `skip`
- * (NULL: none) are left out. *out is the family record with the fitted
- * chord_scale and cd_scale; *evals (may be NULL) the passes over the rows.
- * The sections are loaded once per call. RS_ENOTFOUND when the family is
+ * above), Gauss-Newton on the row residuals from the family's table record
+ * within chord [0.5, 2] x cd [0.5, 4] (standprop.c says why not BOBYQA;
+ * within 3.3e-5 of BOBYQA to 1e-6). Rows of `skip` (NULL: none) are left
+ * out. *out is the family record with the fitted chord_scale and cd_scale;
+ * *evals (may be NULL) the passes over the rows (3 from the shipped kdecf
+ * record, 6-9 with a propeller left out). The sections are loaded once per
+ * call. RS_ENOTFOUND when the family is
  * not in the table or has no rows. */
 enum rs_status standprop_family_fit(const struct stand *s, const struct planet *earth,
 				    const char *airfoil_dir, const char *family,
