@@ -29,7 +29,7 @@ enum rs_status accuracy_load(const char *path, struct rs_accuracy *out, struct r
 	int c_fig = csvdb_col(t, "figure", true, err);
 	int c_rms = c_fig < 0 ? -1 : csvdb_col(t, "rms_loo", true, err);
 	int c_mean = c_rms < 0 ? -1 : csvdb_col(t, "mean_loo", true, err);
-	int c_n = c_mean < 0 ? -1 : csvdb_col(t, "n", true, err);
+	int c_n = c_mean < 0 ? -1 : csvdb_col(t, "n_loo", true, err);
 	int c_tab = c_n < 0 ? -1 : csvdb_col(t, "tables", true, err);
 	if (c_tab < 0) {
 		st = err ? err->status : RS_EINVAL;

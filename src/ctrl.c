@@ -130,17 +130,18 @@ static double motor_r(const struct dyn_model *m)
 	return motor_r_ohm(m->motor) + m->esc.r_ohm;
 }
 
-/* Source voltage V_m + I R_esc that holds omega at inflow v (t V_bus at
- * full throttle, where the freewheel diodes do not conduct), and the current. */
-static double rotor_v_src(const struct dyn_model *m, double omega, double v, double *current_a)
+/* The throttle (drive.h) that holds omega at inflow v on v_bus, and the
+ * motor current. */
+static double rotor_throttle(const struct dyn_model *m, double omega, double v, double v_bus,
+			     double *current_a)
 {
 	struct proptab_out po;
+	struct drive_op d;
 	proptab_eval(m->tab, omega, v, &po);
-	double kv = m->motor->kv_rad_per_s_per_V;
-	double I = (omega > 0 ? motor_i0(m->motor, omega) : 0.0) + po.torque_Nm * kv;
+	drive_at_torque(m->motor, &m->esc, v_bus, omega, po.torque_Nm, &d);
 	if (current_a)
-		*current_a = I;
-	return omega / kv + I * motor_r(m);
+		*current_a = d.current_a;
+	return d.throttle;
 }
 
 /* Bus voltage for an electric load P on the pack: V^2 - V_oc V + R P = 0. */
@@ -158,8 +159,6 @@ static double state_v_oc(const struct ctrl *c, const double *x)
 	return battery_pack_ocv(pk, soc);
 }
 
-/* Highest speed the motor holds at full throttle on v_bus (static inflow):
- * the root of V_src(Omega) = v_bus, V_src increasing in Omega. */
 /* The highest speed a rotor reaches statically: full throttle on v_bus,
  * capped where the motor current reaches the model's limit (the trim's
  * bound, trim.h). Bisection: both conditions are monotone in omega. */
@@ -167,11 +166,11 @@ static double omega_full_throttle(const struct dyn_model *m, double v_bus)
 {
 	double lo = 0, hi = 1.2 * proptab_omega_max(m->tab), I;
 	double limit = m->current_limit_a > 0 ? m->current_limit_a : (double)INFINITY;
-	if (rotor_v_src(m, hi, 0, &I) <= v_bus && !(I > limit))
+	if (rotor_throttle(m, hi, 0, v_bus, &I) <= 1 && !(I > limit))
 		return hi;
 	for (int it = 0; it < 50; it++) {
 		double mid = 0.5 * (lo + hi);
-		if (rotor_v_src(m, mid, 0, &I) < v_bus && !(I > limit))
+		if (rotor_throttle(m, mid, 0, v_bus, &I) < 1 && !(I > limit))
 			lo = mid;
 		else
 			hi = mid;
@@ -202,7 +201,7 @@ double ctrl_throttle_ff(const struct ctrl *c, double omega, double v_axial, doub
 	drive_at_torque(c->m->motor, &c->m->esc, v_bus, omega, po.torque_Nm, &d);
 	if (power_w)
 		*power_w = d.bus_power_w;
-	return d.duty;
+	return d.throttle;
 }
 
 double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axial)
@@ -713,11 +712,11 @@ void ctrl_step(struct ctrl *c, const double *x, const struct ctrl_setpoint *sp, 
 		om_c[i] = ctrl_omega_for_thrust(c, u[i], vax[i]);
 		/* keep to the current limit at this inflow (the trim's bound) */
 		double I;
-		if (m->current_limit_a > 0 && (rotor_v_src(m, om_c[i], vax[i], &I), I > m->current_limit_a)) {
+		if (m->current_limit_a > 0 && (rotor_throttle(m, om_c[i], vax[i], 1, &I), I > m->current_limit_a)) {
 			double lo = 0, hi = om_c[i];
 			for (int it = 0; it < 40; it++) {
 				double mid = 0.5 * (lo + hi);
-				rotor_v_src(m, mid, vax[i], &I);
+				rotor_throttle(m, mid, vax[i], 1, &I);
 				if (I > m->current_limit_a)
 					hi = mid;
 				else

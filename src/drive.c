@@ -12,8 +12,9 @@ void drive_at_torque(const struct motor *m, const struct esc *e, double v_bus, d
 	double i = (omega > 0 ? motor_i0(m, omega) : 0.0) + q * kv;
 	out->current_a = i;
 	out->motor_voltage_v = omega / kv + i * motor_r_ohm(m);
-	out->duty = esc_throttle(e, v_bus, out->motor_voltage_v, i);
-	out->bus_current_a = esc_bus_current(e, out->duty, v_bus, i);
+	out->throttle = esc_throttle(e, v_bus, out->motor_voltage_v, i);
+	out->duty = esc_duty(e, out->throttle);
+	out->bus_current_a = esc_bus_current(e, out->throttle, v_bus, i);
 	out->bus_power_w = v_bus * out->bus_current_a;
 }
 
@@ -43,9 +44,10 @@ double drive_power(const struct motor *m, const struct esc *e, double v_bus, dou
 	return v_bus * d * i + G * V2 * r * r;
 }
 
-double drive_current(const struct motor *m, const struct esc *e, double v_bus, double duty,
+double drive_current(const struct motor *m, const struct esc *e, double v_bus, double throttle,
 		     double omega)
 {
+	double duty = esc_duty(e, throttle);
 	double R = motor_r_ohm(m) + e->r_ohm, emf = omega / m->kv_rad_per_s_per_V;
 	double fwd = (duty * (v_bus + e->diode_v) - e->diode_v - emf) / R;
 	if (fwd > 0)

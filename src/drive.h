@@ -7,7 +7,8 @@
  *   I      = I0(w) + Q Kv                        motor current at shaft torque Q
  *   V_m    = w/Kv + I R                          R = motor_r_ohm (in operation)
  *   d      = (V_m + I R_esc + V_f) / (V_bus + V_f)   duty, freewheeling through
- *                                                the body diodes (esc.h)
+ *                                                the body diodes (esc.h);
+ *                                                throttle d / d_max
  *   I_bus  = d I + G V_bus (d (1 - d))^2         PWM ripple losses (esc.h)
  *
  * With the ESC's diode_v = pwm_g_s = 0 and the motor's r_factor = 1 it is
@@ -22,13 +23,14 @@
 struct drive_op {
 	double current_a;              /* motor current */
 	double motor_voltage_v;        /* terminal voltage V_m */
-	double duty;                   /* PWM duty, the throttle (unclamped) */
+	double duty;                   /* PWM duty */
+	double throttle;               /* duty / d_max (unclamped: above 1 it cannot) */
 	double bus_current_a;          /* supply-side current of this drive */
 	double bus_power_w;            /* V_bus I_bus */
 };
 
 /* The drive turning at omega against shaft torque q on bus voltage v_bus
- * (the duty it needs may exceed 1: the caller decides). */
+ * (the throttle it needs may exceed 1: the caller decides). */
 void drive_at_torque(const struct motor *m, const struct esc *e, double v_bus, double omega,
 		     double q, struct drive_op *out);
 
@@ -37,10 +39,11 @@ void drive_at_torque(const struct motor *m, const struct esc *e, double v_bus, d
 double drive_power(const struct motor *m, const struct esc *e, double v_bus, double omega, double q,
 		   double *dP_domega, double *dP_dq, double *current_a);
 
-/* Motor current at duty d and speed omega: the diode branch when it
- * conducts, 0 in the band where neither path conducts, and the current
- * back into the bus through the high side when the back-EMF exceeds d V_bus. */
-double drive_current(const struct motor *m, const struct esc *e, double v_bus, double duty,
+/* Motor current at a throttle (duty d = d_max t) and speed omega: the diode
+ * branch when it conducts, 0 in the band where neither path conducts, and
+ * the current back into the bus through the high side when the back-EMF
+ * exceeds d V_bus. */
+double drive_current(const struct motor *m, const struct esc *e, double v_bus, double throttle,
 		     double omega);
 
 #endif

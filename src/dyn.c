@@ -210,6 +210,7 @@ void dyn_rhs(const struct dyn_model *m, const double *x, const double *throttle,
 
 	double T[FRAME_MAX_ROTORS] = {0}, Qp[FRAME_MAX_ROTORS] = {0}, Qm[FRAME_MAX_ROTORS] = {0};
 	double Im[FRAME_MAX_ROTORS] = {0}, tt[FRAME_MAX_ROTORS] = {0}, e[FRAME_MAX_ROTORS] = {0};
+	double dd[FRAME_MAX_ROTORS] = {0}; /* the duties of the throttles (esc.h) */
 	double vax[FRAME_MAX_ROTORS] = {0};
 	double kv = mot->kv_rad_per_s_per_V, Rm = motor_r_ohm(mot) + m->esc.r_ohm;
 	double soc = 1.0 - x[DYN_R + n] / (3600.0 * m->pack->capacity_Ah);
@@ -219,11 +220,12 @@ void dyn_rhs(const struct dyn_model *m, const double *x, const double *throttle,
 		for (int i = 0; i < n; i++) {
 			double u = m->esc_tau_s > 0 ? x[DYN_E(n) + i] : throttle[i];
 			tt[i] = m->failed[i] ? 0.0 : u < 0 ? 0.0 : u > 1 ? 1.0 : u;
-			/* the freewheel diodes (esc.h) act as an extra (1 - t) V_f of back-EMF */
-			e[i] = x[DYN_R + i] / kv + (tt[i] > 0 ? (1.0 - tt[i]) * m->esc.diode_v : 0.0);
-			ripple += tt[i] * (1.0 - tt[i]) * tt[i] * (1.0 - tt[i]);
+			dd[i] = esc_duty(&m->esc, tt[i]);
+			/* the freewheel diodes (esc.h) act as an extra (1 - d) V_f of back-EMF */
+			e[i] = x[DYN_R + i] / kv + (dd[i] > 0 ? (1.0 - dd[i]) * m->esc.diode_v : 0.0);
+			ripple += dd[i] * (1.0 - dd[i]) * dd[i] * (1.0 - dd[i]);
 		}
-		v_bus = dyn_bus_solve(v_oc, m->pack->r_ohm, Rm, m->avionics_w, m->esc.pwm_g_s * ripple, n, tt,
+		v_bus = dyn_bus_solve(v_oc, m->pack->r_ohm, Rm, m->avionics_w, m->esc.pwm_g_s * ripple, n, dd,
 				      e, Im);
 		i_bus = m->avionics_w / v_bus + m->esc.pwm_g_s * ripple * v_bus;
 		for (int i = 0; i < n; i++) {
@@ -235,7 +237,7 @@ void dyn_rhs(const struct dyn_model *m, const double *x, const double *throttle,
 				double i0 = Om > 0 ? motor_i0(mot, Om) : 0.0; /* as trim_rotor_power */
 				Qm[i] = (Im[i] - i0) / kv;
 			}
-			i_bus += tt[i] * Im[i];
+			i_bus += dd[i] * Im[i];
 		}
 		/* rotor loads at each hub's axial inflow; the lower rotor of a
 		 * coaxial pair also takes the upper's slipstream (as trim.c) */

@@ -115,7 +115,7 @@ void dyn_state_from_trim(const struct dyn_model *m, const double *omega, double 
 double dyn_rotor_inertia(double prop_mass_kg, double prop_diameter_m, double motor_mass_kg);
 
 /* The bus in closed form: V_bus = V_oc - R_p I_bus, I_bus = sum t_i I_i +
- * g V_bus + P_av / V_bus, I_i = max(0, (t_i V_bus - e_i) / r_motor) with e_i
+ * g V_bus + P_av / V_bus, I_i = max(0, (t_i V_bus - e_i) / r_motor), t_i the duty, e_i
  * the back-EMF Omega_i / Kv plus the freewheel drop (1 - t_i) V_f (the ESC
  * does not brake), g the PWM ripple conductance times sum (t_i (1 - t_i))^2
  * (esc.h). The clamp makes it piecewise quadratic; solved exactly (largest

@@ -8,24 +8,35 @@
 static const double ratings_a[] = {10, 15, 20, 25, 30, 35, 40, 45, 50, 60,
 				   70, 80, 100, 120, 150, 200};
 
+static double max_duty(const struct esc *e)
+{
+	return e->max_duty > 0 ? e->max_duty : 1.0;
+}
+
+double esc_duty(const struct esc *e, double throttle)
+{
+	return max_duty(e) * throttle;
+}
+
 double esc_motor_voltage(const struct esc *e, double throttle, double v_bus, double current_a)
 {
+	double d = esc_duty(e, throttle);
 	if (!(current_a > 0)) /* no freewheel current, no diode drop */
-		return throttle * v_bus - current_a * e->r_ohm;
-	return throttle * (v_bus + e->diode_v) - e->diode_v - current_a * e->r_ohm;
+		return d * v_bus - current_a * e->r_ohm;
+	return d * (v_bus + e->diode_v) - e->diode_v - current_a * e->r_ohm;
 }
 
 double esc_bus_current(const struct esc *e, double throttle, double v_bus, double motor_current_a)
 {
-	double r = throttle * (1.0 - throttle);
-	return throttle * motor_current_a + e->pwm_g_s * v_bus * r * r;
+	double d = esc_duty(e, throttle), r = d * (1.0 - d);
+	return d * motor_current_a + e->pwm_g_s * v_bus * r * r;
 }
 
 double esc_throttle(const struct esc *e, double v_bus, double v_m, double current_a)
 {
-	if (!(current_a > 0))
-		return (v_m + current_a * e->r_ohm) / v_bus;
-	return (v_m + current_a * e->r_ohm + e->diode_v) / (v_bus + e->diode_v);
+	double d = !(current_a > 0) ? (v_m + current_a * e->r_ohm) / v_bus
+				    : (v_m + current_a * e->r_ohm + e->diode_v) / (v_bus + e->diode_v);
+	return d / max_duty(e);
 }
 
 void esc_of_rating(double rating_a, struct esc *out)
@@ -34,6 +45,7 @@ void esc_of_rating(double rating_a, struct esc *out)
 	out->r_ohm = ESC_DROP_AT_RATING_V / rating_a;
 	out->diode_v = ESC_DIODE_V;
 	out->pwm_g_s = ESC_PWM_G_S;
+	out->max_duty = ESC_MAX_DUTY;
 	out->mass_kg = ESC_MASS_COEF_G * pow(rating_a, ESC_MASS_EXPONENT) * 1e-3;
 }
 

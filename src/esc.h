@@ -1,8 +1,8 @@
 /* esc.h: electronic speed controller (DESIGN.md section 4).
  *
- * Average model of the PWM bridge at duty d (the "throttle" of the rest of
- * the code), with the losses measured on the KDE test stands (drive.h has
- * the equations and doc/components.md the fit):
+ * Average model of the PWM bridge at throttle t (0..1, the command) and
+ * duty d = d_max t, with the losses measured on the KDE test stands
+ * (drive.h has the equations and doc/components.md the fit):
  *   V_m = d (V_bus + V_f) - V_f - I R_esc   freewheeling through the MOSFET
  *                                           body diodes (drop V_f) in the off time
  *   I_bus = d I + G V_bus (d (1 - d))^2     the PWM ripple losses
@@ -18,6 +18,7 @@ struct esc {
 	double r_ohm;                  /* on-resistance plus leads, in series with the motor */
 	double diode_v;                /* freewheel drop V_f (0: ideal synchronous bridge) */
 	double pwm_g_s;                /* PWM ripple loss conductance G (0: none) */
+	double max_duty;               /* duty at full throttle d_max (0 means 1) */
 	double mass_kg;
 };
 
@@ -32,6 +33,15 @@ struct esc {
  * and PWM frequencies are not catalogued: G is one global value fitted on
  * the KDE test-stand tables (rotorsizer validate stand). */
 #define ESC_PWM_G_S 0.2355
+
+/* The highest duty: a bootstrap-supplied high-side gate driver needs an off
+ * time in every PWM period to recharge, so full throttle is a duty a little
+ * below 1. Fitted on the full-throttle rows of the KDE test stands (the
+ * duty the drive model needs at the measured rpm and torque; rotorsizer
+ * validate stand), one value for every drive. */
+#define ESC_MAX_DUTY 0.975
+/* The duty d_max t of a throttle. */
+double esc_duty(const struct esc *e, double throttle);
 
 /* Motor terminal voltage at throttle (0..1) on bus voltage v_bus carrying motor current I. */
 double esc_motor_voltage(const struct esc *e, double throttle, double v_bus, double current_a);
@@ -53,6 +63,7 @@ void esc_size(double need_a, struct esc *out);
 /* The ESC of a given rating (r_ohm and mass_kg by the rules above). */
 void esc_of_rating(double rating_a, struct esc *out);
 /* The throttle (0..1, unclamped) that puts v_m on the motor carrying current_a. */
+/* (the duty it needs over d_max) */
 double esc_throttle(const struct esc *e, double v_bus, double v_m, double current_a);
 
 #endif

@@ -144,7 +144,7 @@ static double throttle_for_speed(const struct rotor *r, const struct atmosphere 
 	prop_eval(r->model, atm, fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN), v_axial, &pp);
 	struct drive_op d;
 	drive_at_torque(r->motor, &r->esc, v_bus, omega, pp.torque_Nm, &d);
-	return d.duty;
+	return d.throttle;
 }
 
 enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *atm,

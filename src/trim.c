@@ -346,8 +346,11 @@ static double wmax_fn(double w, void *vctx)
 	trim_rotor_power(c->tv, w, po.torque_Nm, NULL, NULL, &I);
 	if (c->current)
 		return I - c->target_current;
+	/* V_m + I R_esc against what full throttle puts there (esc.h) */
 	const struct motor *m = c->tv->motor;
-	return w / m->kv_rad_per_s_per_V + I * (motor_r_ohm(m) + c->tv->esc.r_ohm) - c->v_bus;
+	const struct esc *e = &c->tv->esc;
+	return w / m->kv_rad_per_s_per_V + I * (motor_r_ohm(m) + e->r_ohm) -
+	       (esc_motor_voltage(e, 1.0, c->v_bus, I) + I * e->r_ohm);
 }
 
 static double omega_max(const struct trim_vehicle *tv, double v_bus, double vax)
@@ -428,7 +431,7 @@ static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c
 	for (int i = 0; i < v->n; i++) {
 		struct drive_op d;
 		drive_at_torque(tv->motor, &tv->esc, r->v_bus, x[i], L.Q[i], &d);
-		r->throttle[i] = r->v_bus > 0 ? d.duty : (double)INFINITY;
+		r->throttle[i] = r->v_bus > 0 ? d.throttle : (double)INFINITY;
 	}
 	r->tilt_deg = x[v->n] * 180.0 / M_PI;
 	r->speed_mps = horizontal(c->kind) ? x[v->n + 1] : 0;

@@ -27,6 +27,7 @@ void validate_motor_ideal(struct validate_motor_opts *o)
 	o->r_factor = 1;
 	o->esc.diode_v = 0;
 	o->esc.pwm_g_s = 0;
+	o->esc.max_duty = 1;
 	o->duty0 = 0;
 }
 
@@ -147,7 +148,8 @@ static enum rs_status one_motor(const struct motor *m, const char *data_dir,
 		md.m.r_factor = o->r_factor;
 		double p_pred = input_power(&md, omega);
 		double i_pred = p_pred / v;
-		double duty = thr > 0 ? o->duty0 + (1 - o->duty0) * thr / 100.0 : 0;
+		double dmax = o->esc.max_duty > 0 ? o->esc.max_duty : 1.0;
+		double duty = thr > 0 ? o->duty0 + (dmax - o->duty0) * thr / 100.0 : 0;
 		struct invert ip = {&md, pw}, it = {&md, duty};
 		double w_p = solve(power_residual, &ip, kv * v);
 		double w_t = solve(throttle_residual, &it, kv * v);
@@ -288,7 +290,8 @@ static void print_table(const struct validate_motor_summary *s, FILE *out)
 		"rpm and torque;\nrpm(P) at the measured power and torque; rpm(thr) at the duty "
 		"%g + %g x the throttle command\n\n",
 		s->opts.i0_exponent, MOTOR_I0_DEFAULT_VOLTAGE_V, s->opts.r_factor, s->opts.esc.r_ohm,
-		s->opts.esc.diode_v, s->opts.esc.pwm_g_s, s->opts.duty0, 1 - s->opts.duty0);
+		s->opts.esc.diode_v, s->opts.esc.pwm_g_s, s->opts.duty0,
+		(s->opts.esc.max_duty > 0 ? s->opts.esc.max_duty : 1.0) - s->opts.duty0);
 	fprintf(out, "%-18s %5s  %13s  %20s  %13s  %13s\n", "", "", "current", "power", "rpm(P)",
 		"rpm(thr)");
 	fprintf(out, "%-18s %5s  %6s %6s  %6s %6s %6s  %6s %6s  %6s %6s\n", "motor", "rows", "rms",

@@ -29,13 +29,13 @@
 
 /* The ESC of the KDE bench: KDE-UAS125UVC, 125 A (index.csv). */
 #define VALIDATE_MOTOR_ESC_RATING_A 125.0
-/* Its command curve: duty = d0 + (1 - d0) command. The firmware's mapping
+/* Its command curve: duty = d0 + (d_max - d0) command (esc.h: ESC_MAX_DUTY). The firmware's mapping
  * is not published; d0 is fitted on the tables (rotorsizer validate stand:
  * the duty the drive model needs at the measured rpm and torque, against
  * the command), one value for the one ESC of every table. It is a property
  * of that ESC's firmware, used only to compare with the tables: throttle in
  * the rest of the program is the PWM duty. */
-#define VALIDATE_MOTOR_ESC_DUTY0 0.131
+#define VALIDATE_MOTOR_ESC_DUTY0 0.152
 
 struct validate_motor_opts {
 	double i0_exponent;      /* I0 speed rule (MOTOR_I0_EXPONENT by default) */

@@ -11,6 +11,7 @@
 #include "drive.h"
 #include "jsonout.h"
 #include "outfile.h"
+#include "root.h"
 #include "rotor.h"
 #include "standprop.h"
 #include "validate_motor.h"
@@ -68,19 +69,22 @@ static void bench_drive(const struct motor *m, const struct vstand_drive *dc, st
 	mm->r_factor = dc->r_factor;
 	esc_of_rating(VALIDATE_MOTOR_ESC_RATING_A, e);
 	e->pwm_g_s = dc->pwm_g_s;
+	e->max_duty = dc->max_duty;
 }
 
-/* Duty of the bench ESC at a command (0..1). */
-static double bench_duty(const struct vstand_drive *dc, double command)
+/* The model's throttle (duty / d_max) of the bench ESC at a command (0..1):
+ * its curve runs from duty0 to d_max (validate_motor.h). */
+static double bench_throttle(const struct vstand_drive *dc, double command)
 {
-	return command > 0 ? dc->duty0 + (1.0 - dc->duty0) * command : 0.0;
+	double t = (dc->duty0 + (dc->max_duty - dc->duty0) * command) / dc->max_duty;
+	return command > 0 ? fmin(t, 1.0) : 0.0; /* 1 exactly at full command, not 1 + 1 ulp */
 }
 
 /* (d) terms at r_factor kR and G = 1: P = A + G B, and the duty. */
 static void drive_terms(const struct stand_row *r, const struct motor *m, double kR, double *A,
 			double *B, double *duty)
 {
-	struct vstand_drive dc = {kR, 0, 0};
+	struct vstand_drive dc = {kR, 0, 0, 1};
 	struct motor mm;
 	struct esc e;
 	struct drive_op d;
@@ -146,23 +150,62 @@ void vstand_fit_drive(const struct stand *s, bool (*use)(size_t table, void *ctx
 	}
 	out->r_factor = 0.5 * (lo + hi);
 	fit_g(&f, out->r_factor, &out->pwm_g_s);
-	/* duty = d0 + (1 - d0) t: least squares in d0 on the duty (d) needs */
+	/* d_max: the mean duty (d) needs at full throttle; then
+	 * duty = d0 + (d_max - d0) t: least squares in d0 */
 	size_t nr, nt;
 	const struct stand_row *rows = stand_rows(s, &nr);
 	const struct stand_table *tabs = stand_tables(s, &nt);
-	double num = 0, den = 0;
+	double sum = 0, num = 0, den = 0;
+	size_t nfull = 0;
+	for (size_t i = 0; i < nr; i++) {
+		double A, B, d;
+		if (!row_in_fit(&f, &rows[i]) || rows[i].throttle < 1.0)
+			continue;
+		drive_terms(&rows[i], tabs[rows[i].table].motor, out->r_factor, &A, &B, &d);
+		sum += d;
+		nfull++;
+	}
+	out->max_duty = nfull ? sum / (double)nfull : 1.0;
 	for (size_t i = 0; i < nr; i++) {
 		if (!row_in_fit(&f, &rows[i]))
 			continue;
 		double A, B, d, t = rows[i].throttle;
 		drive_terms(&rows[i], tabs[rows[i].table].motor, out->r_factor, &A, &B, &d);
-		num += (d - t) * (1.0 - t);
+		num += (d - out->max_duty * t) * (1.0 - t);
 		den += (1.0 - t) * (1.0 - t);
 	}
 	out->duty0 = den > 0 ? num / den : 0;
 }
 
 /* ---- one row ------------------------------------------------------------------ */
+
+struct thrust_ctx {
+	const struct prop_model *pm;
+	const struct atmosphere *atm;
+	double target;
+};
+
+static double thrust_residual(double omega, void *vctx)
+{
+	const struct thrust_ctx *c = vctx;
+	struct prop_point pp;
+	prop_eval(c->pm, c->atm, omega * RPM_PER_RAD_S, 0, &pp);
+	return pp.thrust_N - c->target;
+}
+
+/* The propeller's speed for a static thrust (bracketed from the measured rpm). */
+static bool speed_for_thrust(const struct prop_model *pm, const struct atmosphere *atm, double thrust_N,
+			     double rpm_hint, double *omega)
+{
+	struct thrust_ctx c = {pm, atm, thrust_N};
+	double lo = 1.0 / RPM_PER_RAD_S, hi = 2.0 * rpm_hint / RPM_PER_RAD_S;
+	double flo = thrust_residual(lo, &c), fhi = thrust_residual(hi, &c);
+	for (int k = 0; k < 10 && fhi < 0; k++)
+		fhi = thrust_residual(hi *= 2, &c);
+	if (!(flo < 0 && fhi >= 0))
+		return false;
+	return root_brent(thrust_residual, &c, lo, hi, flo, fhi, 1e-12, 1e-13, 200, omega) == RS_OK;
+}
 
 /* The errors of one row (NAN where a figure does not apply). */
 struct row_err {
@@ -195,7 +238,7 @@ static void row_errors(const struct stand_row *r, const struct motor *m, const s
 	struct rotor rot = {r->prop, pm, &mm, esc};
 	struct rotor_op op;
 	if (r->throttle > 0 &&
-	    rotor_at_throttle(&rot, atm, r->volts, bench_duty(dc, r->throttle), 0, &op, NULL) == RS_OK) {
+	    rotor_at_throttle(&rot, atm, r->volts, bench_throttle(dc, r->throttle), 0, &op, NULL) == RS_OK) {
 		if (r->thrust_N > 0) /* (a) */
 			e->thr_T = op.thrust_N / r->thrust_N - 1.0;
 		if (r->throttle >= 1.0)
@@ -204,14 +247,16 @@ static void row_errors(const struct stand_row *r, const struct motor *m, const s
 		if (r->current_a > 0)
 			e->thr_I = op.bus_current_a / r->current_a - 1.0;
 	}
-	if (r->thrust_N > 0) { /* (b) */
-		enum rs_status st = rotor_for_thrust(&rot, atm, r->volts, r->thrust_N, 0, &op, NULL);
-		if (st == RS_OK) {
-			e->pw_P = op.bus_power_w / r->power_w - 1.0;
-			e->pw_rpm = op.rpm / r->rpm - 1.0;
-		} else {
-			e->unreachable = true;
-		}
+	double omega;
+	if (r->thrust_N > 0 && speed_for_thrust(pm, atm, r->thrust_N, r->rpm, &omega)) { /* (b) */
+		/* the drive at the speed that gives the measured thrust; a row that
+		 * needs more than full throttle still has a power, and is counted */
+		struct prop_point pb;
+		prop_eval(pm, atm, omega * RPM_PER_RAD_S, 0, &pb);
+		drive_at_torque(&mm, &esc, r->volts, omega, pb.torque_Nm, &d);
+		e->pw_P = d.bus_power_w / r->power_w - 1.0;
+		e->pw_rpm = omega * RPM_PER_RAD_S / r->rpm - 1.0;
+		e->unreachable = d.throttle > 1.0;
 	}
 }
 
@@ -329,7 +374,7 @@ enum rs_status vstand_compute(const struct rs_db *db, struct vstand_summary *out
 		return err ? err->status : RS_EIO;
 	const struct stand_table *tabs = stand_tables(s, &nt);
 	const struct stand_row *rows = stand_rows(s, &nr);
-	out->shipped = (struct vstand_drive){MOTOR_R_FACTOR, ESC_PWM_G_S, VALIDATE_MOTOR_ESC_DUTY0};
+	out->shipped = (struct vstand_drive){MOTOR_R_FACTOR, ESC_PWM_G_S, VALIDATE_MOTOR_ESC_DUTY0, ESC_MAX_DUTY};
 	vstand_fit_drive(s, NULL, NULL, &out->fitted);
 	out->tables = calloc(nt ? nt : 1, sizeof *out->tables);
 	atm = calloc(nt ? nt : 1, sizeof *atm);
@@ -451,6 +496,7 @@ static void drive_json(cJSON *o, const struct vstand_drive *d)
 	rs_json_num(o, "r_factor", d->r_factor);
 	rs_json_num(o, "pwm_g_s", d->pwm_g_s);
 	rs_json_num(o, "esc_duty0", d->duty0);
+	rs_json_num(o, "esc_max_duty", d->max_duty);
 }
 
 static enum rs_status print_json(const struct vstand_summary *s, FILE *out, struct rs_error *err)
@@ -536,12 +582,12 @@ static void print_table(const struct vstand_summary *s, FILE *out)
 	fprintf(out, "%-16s %-12s", "", "leave-out");
 	print_cells(out, &s->overall_loo);
 	fprintf(out,
-		"\n(b) unreachable thrust rows: %zu (leave-out %zu)\n"
+		"\n(b) rows whose thrust the model reaches only beyond full throttle: %zu (leave-out %zu)\n"
 		"drive constants, shipped / fitted on all tables: R factor %.3f / %.3f, ripple G %.4f / "
-		"%.4f S, bench ESC duty0 %.3f / %.3f (freewheel diodes %.1f V)\n",
+		"%.4f S, maximum duty %.3f / %.3f, bench ESC duty0 %.3f / %.3f (freewheel diodes %.1f V)\n",
 		s->overall.unreachable, s->overall_loo.unreachable, s->shipped.r_factor,
-		s->fitted.r_factor, s->shipped.pwm_g_s, s->fitted.pwm_g_s, s->shipped.duty0,
-		s->fitted.duty0, ESC_DIODE_V);
+		s->fitted.r_factor, s->shipped.pwm_g_s, s->fitted.pwm_g_s, s->shipped.max_duty,
+		s->fitted.max_duty, s->shipped.duty0, s->fitted.duty0, ESC_DIODE_V);
 }
 
 enum rs_status vstand_write_accuracy(const struct vstand_summary *s, FILE *f, struct rs_error *err)

@@ -6,7 +6,9 @@
  *
  *   (a) at the measured throttle: rpm, thrust and supply current (the
  *       command through the bench ESC's curve, VALIDATE_MOTOR_ESC_DUTY0);
- *   (b) at the measured thrust: supply power and rpm;
+ *   (b) at the measured thrust: supply power and rpm (the drive at the speed
+ *       the propeller needs for that thrust, even where that takes more than
+ *       full throttle: such rows are counted);
  *   (c) the propeller alone at the measured rpm: thrust and torque;
  *   (d) motor and ESC alone at the measured rpm and torque: supply current.
  *
@@ -41,7 +43,8 @@ struct vstand_figures {
 	struct vstand_stat thrust_at_throttle, rpm_at_throttle, current_at_throttle; /* (a) */
 	struct vstand_stat thrust_at_full_throttle;                                   /* (a), 100 % rows */
 	struct vstand_stat power_at_thrust, rpm_at_thrust;                            /* (b) */
-	size_t unreachable;            /* (b) rows whose thrust the model cannot reach */
+	size_t unreachable;            /* (b) rows whose thrust the model reaches only beyond
+					  full throttle (their power is in the figure) */
 	struct vstand_stat prop_thrust, prop_torque;                                  /* (c) */
 	struct vstand_stat motor_current;                                             /* (d) */
 };
@@ -51,6 +54,7 @@ struct vstand_drive {
 	double r_factor;               /* MOTOR_R_FACTOR */
 	double pwm_g_s;                /* ESC_PWM_G_S */
 	double duty0;                  /* VALIDATE_MOTOR_ESC_DUTY0 */
+	double max_duty;               /* ESC_MAX_DUTY */
 };
 
 struct vstand_table {
@@ -79,7 +83,8 @@ struct vstand_summary {
 
 /* Least-squares fit of the drive constants on the rows for which
  * use(table index) is true (NULL: all): r_factor and pwm_g_s on the supply
- * power of (d), duty0 on the duty that (d) needs against the command. */
+ * power of (d); max_duty on the duty that (d) needs at full throttle, then
+ * duty0 on the duty it needs against the command. */
 void vstand_fit_drive(const struct stand *s, bool (*use)(size_t table, void *ctx), void *ctx,
 		      struct vstand_drive *out);
 

@@ -357,6 +357,18 @@ else bad "select vs point: auw $(get auw_kg) vs $pauw, flight time $(get flight_
 expect_fail "select no payload" "select: --payload is required" select --planet earth
 
 
+# --- validate stand and the accuracy band -------------------------------------
+expect_fail "validate write with json" "--write goes with 'validate stand' alone" validate stand --write "$tmp/acc.csv" --json
+expect_fail "validate write props" "--write goes with 'validate stand' alone" validate props --write "$tmp/acc.csv"
+expect_fail "validate unknown" "expected 'validate props', 'validate motors' or 'validate stand'" validate wheels
+expect_fail "validate write empty" "--write needs a file name" validate stand --write ""
+"$bin" point $trimd --json > "$tmp/pa.json" 2>"$tmp/stderr"
+if grep -q '"accuracy":{"power_rms":' "$tmp/pa.json" && grep -q '"source":"rotorsizer validate stand: ' "$tmp/pa.json"; then ok
+else bad "point --json: no accuracy band"; fi
+"$bin" point $trimd > "$tmp/pa.txt" 2>"$tmp/stderr"
+if grep -q '^accuracy: drive model against ' "$tmp/pa.txt" && grep -q 'flight time, hover .*(test stands: ' "$tmp/pa.txt"; then ok
+else bad "point text: no accuracy band next to the flight time"; fi
+
 # --- writing to a full disk: a clear message, a non-zero exit, nothing left, /dev/full intact
 if [ -c /dev/full ]; then
   for cmd in "sweep data/missions/sweep-small.ini --out /dev/full" \

@@ -89,11 +89,13 @@ static void test_constants_are_the_fit(void **state)
 	assert_close(sum.fitted.r_factor, MOTOR_R_FACTOR, 2e-3, 0);
 	assert_close(sum.fitted.pwm_g_s, ESC_PWM_G_S, 2e-3, 0);
 	assert_close(sum.fitted.duty0, VALIDATE_MOTOR_ESC_DUTY0, 0, 1e-3);
+	assert_close(sum.fitted.max_duty, ESC_MAX_DUTY, 0, 1e-3);
 	/* every leave-one-table-out refit stays near: the fit is not carried by one table */
 	for (size_t i = 0; i < sum.ntables; i++) {
 		assert_close(sum.tables[i].loo_drive.r_factor, sum.fitted.r_factor, 0.05, 0);
 		assert_close(sum.tables[i].loo_drive.pwm_g_s, sum.fitted.pwm_g_s, 0.15, 0);
 		assert_close(sum.tables[i].loo_drive.duty0, sum.fitted.duty0, 0, 0.02);
+		assert_close(sum.tables[i].loo_drive.max_duty, sum.fitted.max_duty, 0, 0.02);
 	}
 }
 
@@ -107,7 +109,7 @@ static void test_shipped_band(void **state)
 	assert_close(a->power_mean, sum.overall_loo.power_at_thrust.mean, 0, 6e-5);
 	assert_close(a->thrust_rms, sum.overall_loo.thrust_at_full_throttle.rms, 0, 6e-5);
 	assert_close(a->thrust_mean, sum.overall_loo.thrust_at_full_throttle.mean, 0, 6e-5);
-	assert_int_equal(a->rows, sum.overall_loo.power_at_thrust.n);
+	assert_int_equal(a->rows, sum.overall_loo.power_at_thrust.n); /* n_loo */
 	assert_int_equal(a->tables, sum.ntables);
 	/* the file round-trips */
 	char *buf = NULL;
@@ -156,10 +158,19 @@ static void test_figures(void **state)
 	(void)state;
 	const struct vstand_figures *f = &sum.overall, *l = &sum.overall_loo;
 	assert_int_equal(sum.rows, 1399);
+	/* measured: (d) 7.4 % / -1.1 %; (b) 10.5 % / +0.9 %, rpm 5.1 %; (a) rpm 7.6 %,
+	 * full-throttle thrust 16.6 % / +5.0 %; (c) thrust 10.8 %, torque 9.3 % */
 	assert_true(f->motor_current.rms < 0.080);
 	assert_true(fabs(f->motor_current.mean) < 0.02);
+	assert_int_equal(f->power_at_thrust.n, 1399);
+	assert_true(f->power_at_thrust.rms < 0.11);
+	assert_true(fabs(f->power_at_thrust.mean) < 0.02);
 	assert_true(f->rpm_at_thrust.rms < 0.06);
 	assert_true(f->rpm_at_throttle.rms < 0.085);
+	assert_true(f->thrust_at_full_throttle.rms < 0.18);
+	assert_true(fabs(f->thrust_at_full_throttle.mean) < 0.07);
+	assert_true(f->prop_thrust.rms < 0.115 && fabs(f->prop_thrust.mean) < 0.02);
+	assert_true(f->prop_torque.rms < 0.10);
 	const struct vstand_stat *pairs[][2] = {
 		{&f->thrust_at_throttle, &l->thrust_at_throttle}, {&f->current_at_throttle, &l->current_at_throttle},
 		{&f->power_at_thrust, &l->power_at_thrust},       {&f->prop_thrust, &l->prop_thrust},
@@ -168,7 +179,7 @@ static void test_figures(void **state)
 		assert_true(pairs[i][1]->rms <= 1.5 * pairs[i][0]->rms);
 		assert_true(pairs[i][1]->n >= pairs[i][0]->n - 2);
 	}
-	assert_true(f->unreachable < 60);
+	assert_true(f->unreachable < 110); /* 94: rows beyond the model's full throttle */
 }
 
 int main(void)
