@@ -49,13 +49,14 @@ static void test_inverse(void **state)
 	struct drive_op d;
 	for (double q = 0.05; q < 1.0; q += 0.2) {
 		drive_at_torque(&m, &e, 22.2, 700, q, &d);
-		assert_close(drive_current(&m, &e, 22.2, d.duty, 700), d.current_a, 1e-12, 0);
+		assert_close(drive_current(&m, &e, 22.2, d.throttle, 700), d.current_a, 1e-12, 0);
+		assert_close(d.duty, ESC_MAX_DUTY * d.throttle, 1e-15, 0);
 	}
-	double emf = 700 / m.kv_rad_per_s_per_V, t = emf / 22.2;
+	double emf = 700 / m.kv_rad_per_s_per_V, t = emf / 22.2 / ESC_MAX_DUTY; /* duty emf / V */
 	assert_close(drive_current(&m, &e, 22.2, t, 700), 0, 0, 0);
 	assert_true(drive_current(&m, &e, 22.2, 0.9 * t, 700) < 0);
 	assert_close(drive_current(&m, &e, 22.2, 0.9 * t, 700),
-		     (0.9 * t * 22.2 - emf) / (motor_r_ohm(&m) + e.r_ohm), 1e-12, 0);
+		     (0.9 * ESC_MAX_DUTY * t * 22.2 - emf) / (motor_r_ohm(&m) + e.r_ohm), 1e-12, 0);
 }
 
 /* Supply power = shaft power + copper I^2 R + no-load loss I0 emf + ESC

@@ -27,16 +27,23 @@ static void test_losses(void **state)
 	esc_of_rating(30, &e);
 	assert_close(e.diode_v, ESC_DIODE_V, 0, 0);
 	assert_close(e.pwm_g_s, ESC_PWM_G_S, 0, 0);
+	assert_close(e.max_duty, ESC_MAX_DUTY, 0, 0);
 	double V = 25.2, I = 12, vm = 14.0;
-	double d = esc_throttle(&e, V, vm, I);
-	assert_close(esc_motor_voltage(&e, d, V, I), vm, 1e-14, 0);
+	double t = esc_throttle(&e, V, vm, I), d = esc_duty(&e, t);
+	assert_close(d, ESC_MAX_DUTY * t, 1e-15, 0);
+	assert_close(esc_motor_voltage(&e, t, V, I), vm, 1e-14, 0);
 	double r = d * (1 - d);
 	double loss = I * I * e.r_ohm + (1 - d) * e.diode_v * I + e.pwm_g_s * V * V * r * r;
-	assert_close(V * esc_bus_current(&e, d, V, I), vm * I + loss, 1e-12, 0);
+	assert_close(V * esc_bus_current(&e, t, V, I), vm * I + loss, 1e-12, 0);
 	assert_true(d > (vm + I * e.r_ohm) / V); /* the diode drop costs duty */
-	assert_close(esc_motor_voltage(&e, 1.0, V, I), V - I * e.r_ohm, 1e-14, 0);
-	assert_close(esc_bus_current(&e, 1.0, V, I), I, 1e-15, 0);
-	assert_close(esc_motor_voltage(&e, 0.5, V, 0), 0.5 * V, 1e-15, 0);
+	/* full throttle is the maximum duty: the diodes conduct in its short off time */
+	double dm = ESC_MAX_DUTY;
+	assert_close(esc_motor_voltage(&e, 1.0, V, I), dm * (V + e.diode_v) - e.diode_v - I * e.r_ohm, 1e-14, 0);
+	assert_close(esc_motor_voltage(&e, 0.5, V, 0), 0.5 * dm * V, 1e-15, 0);
+	/* an ideal bridge (max_duty 0 means 1) reaches the bus */
+	struct esc ideal = {.r_ohm = e.r_ohm};
+	assert_close(esc_motor_voltage(&ideal, 1.0, V, I), V - I * e.r_ohm, 1e-14, 0);
+	assert_close(esc_bus_current(&ideal, 1.0, V, I), I, 1e-15, 0);
 }
 
 static void test_size(void **state)

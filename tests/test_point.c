@@ -45,8 +45,9 @@ static void test_hover_balance(void **state)
 			     d.motor->kv_rad_per_s_per_V *
 				     (r.hover.motor_voltage_v - r.hover.motor_current_a * motor_r_ohm(d.motor)),
 			     1e-6, 0);
-		/* Bus: V = V_oc - I R_pack, I = N (t I_m + G V (t (1 - t))^2) + P_av / V (esc.h). */
-		double t = r.hover.throttle, ripple = r.esc.pwm_g_s * r.hover_bus.v_bus * t * (1 - t) * t * (1 - t);
+		/* Bus: V = V_oc - I R_pack, I = N (d I_m + G V (d (1 - d))^2) + P_av / V, d the duty (esc.h). */
+		double t = r.esc.max_duty * r.hover.throttle; /* the duty */
+		double ripple = r.esc.pwm_g_s * r.hover_bus.v_bus * t * (1 - t) * t * (1 - t);
 		assert_close(r.hover_bus.v_bus, r.hover_bus.v_oc - r.hover_bus.current_a * r.pack.r_ohm, 1e-9, 0);
 		assert_close(r.hover_bus.current_a,
 			     d.rotors * (t * r.hover.motor_current_a + ripple) + d.avionics_w / r.hover_bus.v_bus,
