@@ -1017,7 +1017,7 @@ static enum rs_status plot_stand(const struct buildreport *r, const struct out_d
 	plot_text_clean(mine);
 	struct plot_chart c;
 	plot_chart_init(&c);
-	c.title = "The drive model against the test stands: supply power at the measured thrust";
+	c.title = "Drive model against test stands: power at the measured thrust";
 	c.xlabel = "measured supply power (W)";
 	c.xmin = 0;
 	c.xmax = top;
