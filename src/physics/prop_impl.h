@@ -8,6 +8,8 @@
 #ifndef RS_PROP_IMPL_H
 #define RS_PROP_IMPL_H
 
+#include <stdbool.h>
+
 #include "prop.h"
 
 struct airfoil;
@@ -28,6 +30,9 @@ struct prop_model {
 	/* bemt */
 	struct prop_bemt_opts o;
 	struct airfoil *af_in, *af_out;
+	bool af_borrowed;              /* sections owned by the caller (prop_model_create_sections) */
+	double cd_scale;               /* section drag factor: the family's for a generated
+				  * blade, 1 for a measured one */
 	int ne;
 	double r[PROP_MAX_ELEM], dr[PROP_MAX_ELEM], c[PROP_MAX_ELEM];   /* m */
 	double beta[PROP_MAX_ELEM];    /* rad */
