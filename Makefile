@@ -24,7 +24,7 @@ CFLAGS  ?=
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(OPT) $(HARDEN) $(WARN) $(PKG_CFLAGS) -MMD -MP \
            -DRS_DATADIR_INSTALLED='"$(PREFIX)/share/rotorsizer"' -DRS_VERSION='"$(VERSION)"'
 LDFLAGS += $(LDHARDEN)
-# OpenMP threads for the design-space sweep (src/space/sweep.c); `override` keeps
+# OpenMP threads for the design-space sweep (src/space/sweep_run.c); `override` keeps
 # it when LDFLAGS is given on the command line (make check).
 CFLAGS  += -fopenmp
 override LDFLAGS += -fopenmp
