@@ -175,7 +175,144 @@ static double bench_g_per_w(const struct rotor_op *op)
 	return gpw;
 }
 
-/* One CSV field as RFC 4180 has it: quoted when it holds a comma, quote or line break. */
+/* Every point of the list solved: at a throttle, for a thrust or at a speed;
+ * beyond full throttle, the error says how far the rotor gets. */
+static enum rs_status bench_solve(const struct rotor *rot, const struct atmosphere *atm, double volts, double speed,
+				  const struct list_kind *kind, const double *val, int n, struct rotor_op *ops,
+				  struct rs_error *err)
+{
+	for (int i = 0; i < n; i++) {
+		enum rs_status st = kind == &throttle_list ? rotor_at_throttle(rot, atm, volts, val[i], speed, &ops[i], err)
+				    : kind == &thrust_list ? rotor_for_thrust(rot, atm, volts, val[i], speed, &ops[i], err)
+							   : rotor_at_rpm(rot, atm, volts, val[i], speed, &ops[i], err);
+		struct rotor_op full;
+		if (st == RS_ERANGE && rotor_at_throttle(rot, atm, volts, 1.0, speed, &full, err) == RS_OK) {
+			if (kind == &thrust_list)
+				rs_error_set(err, RS_ERANGE, NULL, 0, 0,
+					     "rotor: a thrust of %.4g N (%.0f g) is beyond full throttle: %s with %s reaches at most %.4g N (%.0f g) on %.2f V",
+					     val[i], val[i] / ROTOR_G0_MPS2 * 1000, rot->motor->id, rot->prop->id,
+					     full.thrust_N, full.thrust_N / ROTOR_G0_MPS2 * 1000, volts);
+			else
+				rs_error_set(err, RS_ERANGE, NULL, 0, 0,
+					     "rotor: %.0f rpm is beyond full throttle: %s with %s reaches at most %.0f rpm on %.2f V",
+					     val[i], rot->motor->id, rot->prop->id, full.rpm, volts);
+		}
+		if (st != RS_OK)
+			return st;
+	}
+	return RS_OK;
+}
+
+enum bench_format { BENCH_TEXT, BENCH_JSON, BENCH_CSV };
+
+/* The table's head: the CSV header, or the text's line on the parts and the
+ * air and its two heading lines (JSON has none). */
+static void bench_head(FILE *f, enum bench_format fmt, const struct rotor *rot, const struct planet *pl, double alt,
+		       const struct atmosphere *atm, double volts, double speed)
+{
+	static const char *const keys[] = {"throttle", "rpm", "thrust_n", "torque_nm", "shaft_power_w",
+					   "motor_current_a", "motor_voltage_v", "supply_current_a",
+					   "electric_power_w", "g_per_w", "warnings"};
+	if (fmt == BENCH_CSV) {
+		for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
+			fprintf(f, "%s%s", k ? "," : "", keys[k]);
+		fputc('\n', f);
+	} else if (fmt == BENCH_TEXT) {
+		fprintf(f, "%s (%s %s) with %s (%s %s, %.1f x %.1f in), ESC %.0f A, on %.2f V DC; "
+			   "%s at %.0f m: T %.1f K, rho %.4g kg/m3, a %.1f m/s; inflow %.1f m/s\n",
+			rot->motor->id, rot->motor->manufacturer, rot->motor->model, rot->prop->id,
+			rot->prop->manufacturer, rot->prop->model, rot->prop->diameter_m / 0.0254,
+			rot->prop->pitch_m / 0.0254, rot->esc.max_current_a, volts, pl->id, alt, atm->T_K,
+			atm->rho_kg_per_m3, atm->a_mps, speed);
+		fprintf(f, "%8s %7s %8s %7s %8s %7s %7s %7s %7s %7s %7s\n", "throttle", "speed", "thrust",
+			"thrust", "torque", "shaft", "motor", "motor", "supply", "supply", "thrust");
+		fprintf(f, "%8s %7s %8s %7s %8s %7s %7s %7s %7s %7s %7s\n", "%", "rpm", "N", "g", "N m", "W",
+			"A", "V", "A", "W", "g/W");
+	}
+}
+
+/* One point: a JSON object into pts, a CSV row or a text row. */
+static void bench_point(FILE *f, enum bench_format fmt, cJSON *pts, const struct rotor_op *op,
+			char (*w)[200], int nw)
+{
+	double gpw = bench_g_per_w(op);
+	if (fmt == BENCH_JSON) {
+		cJSON *q = cJSON_CreateObject();
+		rs_json_num(q, "throttle", op->throttle);
+		rs_json_num(q, "rpm", op->rpm);
+		rs_json_num(q, "thrust_n", op->thrust_N);
+		rs_json_num(q, "torque_nm", op->torque_Nm);
+		rs_json_num(q, "shaft_power_w", op->shaft_power_w);
+		rs_json_num(q, "motor_current_a", op->motor_current_a);
+		rs_json_num(q, "motor_voltage_v", op->motor_voltage_v);
+		rs_json_num(q, "supply_current_a", op->bus_current_a);
+		rs_json_num(q, "electric_power_w", op->bus_power_w);
+		rs_json_num(q, "g_per_w", gpw);
+		cJSON *wa = cJSON_AddArrayToObject(q, "warnings");
+		for (int k = 0; k < nw; k++)
+			cJSON_AddItemToArray(wa, cJSON_CreateString(w[k]));
+		cJSON_AddItemToArray(pts, q);
+	} else if (fmt == BENCH_CSV) {
+		const double v[] = {op->throttle, op->rpm, op->thrust_N, op->torque_Nm, op->shaft_power_w,
+				    op->motor_current_a, op->motor_voltage_v, op->bus_current_a,
+				    op->bus_power_w, gpw};
+		char joined[ROTOR_MAX_WARNINGS * 201] = "";
+		for (size_t k = 0; k < sizeof v / sizeof *v; k++) {
+			cli_csv_num(f, v[k]);
+			fputc(',', f);
+		}
+		for (int k = 0; k < nw; k++) {
+			strcat(joined, k ? ";" : "");
+			strcat(joined, w[k]);
+		}
+		cli_csv_field(f, joined);
+		fputc('\n', f);
+	} else {
+		char gbuf[16];
+		if (isfinite(gpw))
+			snprintf(gbuf, sizeof gbuf, "%.2f", gpw);
+		else
+			snprintf(gbuf, sizeof gbuf, "-");
+		fprintf(f, "%8.1f %7.0f %8.3f %7.0f %8.4f %7.1f %7.2f %7.2f %7.2f %7.1f %7s\n",
+			100 * op->throttle, op->rpm, op->thrust_N, op->thrust_N / ROTOR_G0_MPS2 * 1000,
+			op->torque_Nm, op->shaft_power_w, op->motor_current_a, op->motor_voltage_v,
+			op->bus_current_a, op->bus_power_w, gbuf);
+	}
+}
+
+/* The points in the format asked for: the text lists the warnings after
+ * the table; JSON is printed whole (false: it could not be). */
+static bool bench_write(FILE *f, enum bench_format fmt, const struct rotor *rot, const struct planet *pl, double alt,
+			const struct atmosphere *atm, double volts, double speed, const struct rotor_op *ops, int n)
+{
+	cJSON *root = NULL, *pts = NULL;
+	if (fmt == BENCH_JSON) {
+		root = cJSON_CreateObject();
+		pts = cJSON_AddArrayToObject(root, "points");
+	}
+	bench_head(f, fmt, rot, pl, alt, atm, volts, speed);
+	bool any_warning = false;
+	for (int i = 0; i < n; i++) {
+		char w[ROTOR_MAX_WARNINGS][200];
+		int nw = bench_warnings(rot, atm, volts, &ops[i], w);
+		any_warning = any_warning || nw > 0;
+		bench_point(f, fmt, pts, &ops[i], w, nw);
+	}
+	if (fmt == BENCH_TEXT && any_warning) {
+		fputs("\nWarnings\n", f);
+		for (int i = 0; i < n; i++) {
+			char w[ROTOR_MAX_WARNINGS][200];
+			int nw = bench_warnings(rot, atm, volts, &ops[i], w);
+			for (int k = 0; k < nw; k++)
+				fprintf(f, "  %.1f %% throttle, %.0f rpm: %s\n", 100 * ops[i].throttle,
+					ops[i].rpm, w[k]);
+		}
+	}
+	bool ok = fmt != BENCH_JSON || cli_json_print(f, root);
+	cJSON_Delete(root);
+	return ok;
+}
+
 int cmd_rotor(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
@@ -193,6 +330,7 @@ int cmd_rotor(int argc, char **argv, const struct globals *g)
 	bool json = cli_flag(&o, "json"), csv = cli_flag(&o, "csv");
 	if (json && csv)
 		return cli_usage_error("rotor: --json and --csv exclude each other");
+	enum bench_format fmt = json ? BENCH_JSON : csv ? BENCH_CSV : BENCH_TEXT;
 	const struct list_kind *kind = cli_opt(&o, "throttle") ? &throttle_list
 				       : cli_opt(&o, "thrust") ? &thrust_list : &cli_rpm_list;
 	static double val[MAX_LIST_POINTS];
@@ -209,7 +347,6 @@ int cmd_rotor(int argc, char **argv, const struct globals *g)
 	rs_error_clear(&err);
 	struct prop_model *pm = NULL;
 	struct rotor_op *ops = NULL;
-	cJSON *root = NULL;
 	struct out out = {0};
 	const struct planet *pl;
 	struct atmosphere atm;
@@ -231,119 +368,18 @@ int cmd_rotor(int argc, char **argv, const struct globals *g)
 		rc = err.msg[0] ? cli_report_error(&err) : CLI_FAIL;
 		goto done;
 	}
-	for (int i = 0; i < n; i++) {
-		enum rs_status st = kind == &throttle_list ? rotor_at_throttle(&rot, &atm, volts, val[i], speed, &ops[i], &err)
-				    : kind == &thrust_list ? rotor_for_thrust(&rot, &atm, volts, val[i], speed, &ops[i], &err)
-							   : rotor_at_rpm(&rot, &atm, volts, val[i], speed, &ops[i], &err);
-		struct rotor_op full;
-		if (st == RS_ERANGE && rotor_at_throttle(&rot, &atm, volts, 1.0, speed, &full, &err) == RS_OK) {
-			if (kind == &thrust_list)
-				rs_error_set(&err, RS_ERANGE, NULL, 0, 0,
-					     "rotor: a thrust of %.4g N (%.0f g) is beyond full throttle: %s with %s reaches at most %.4g N (%.0f g) on %.2f V",
-					     val[i], val[i] / ROTOR_G0_MPS2 * 1000, rot.motor->id, rot.prop->id,
-					     full.thrust_N, full.thrust_N / ROTOR_G0_MPS2 * 1000, volts);
-			else
-				rs_error_set(&err, RS_ERANGE, NULL, 0, 0,
-					     "rotor: %.0f rpm is beyond full throttle: %s with %s reaches at most %.0f rpm on %.2f V",
-					     val[i], rot.motor->id, rot.prop->id, full.rpm, volts);
-		}
-		if (st != RS_OK) {
-			rc = cli_report_error(&err);
-			goto done;
-		}
+	if (bench_solve(&rot, &atm, volts, speed, kind, val, n, ops, &err) != RS_OK) {
+		rc = cli_report_error(&err);
+		goto done;
 	}
 	if (!cli_out_open(&out)) {
 		rc = CLI_FAIL;
 		goto done;
 	}
-	static const char *const keys[] = {"throttle", "rpm", "thrust_n", "torque_nm", "shaft_power_w",
-					   "motor_current_a", "motor_voltage_v", "supply_current_a",
-					   "electric_power_w", "g_per_w", "warnings"};
-	cJSON *pts = NULL;
-	if (json) {
-		root = cJSON_CreateObject();
-		pts = cJSON_AddArrayToObject(root, "points");
-	} else if (csv) {
-		for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
-			fprintf(out.f, "%s%s", k ? "," : "", keys[k]);
-		fputc('\n', out.f);
-	} else {
-		fprintf(out.f, "%s (%s %s) with %s (%s %s, %.1f x %.1f in), ESC %.0f A, on %.2f V DC; "
-			       "%s at %.0f m: T %.1f K, rho %.4g kg/m3, a %.1f m/s; inflow %.1f m/s\n",
-			rot.motor->id, rot.motor->manufacturer, rot.motor->model, rot.prop->id,
-			rot.prop->manufacturer, rot.prop->model, rot.prop->diameter_m / 0.0254,
-			rot.prop->pitch_m / 0.0254, rot.esc.max_current_a, volts, pl->id, alt, atm.T_K,
-			atm.rho_kg_per_m3, atm.a_mps, speed);
-		fprintf(out.f, "%8s %7s %8s %7s %8s %7s %7s %7s %7s %7s %7s\n", "throttle", "speed", "thrust",
-			"thrust", "torque", "shaft", "motor", "motor", "supply", "supply", "thrust");
-		fprintf(out.f, "%8s %7s %8s %7s %8s %7s %7s %7s %7s %7s %7s\n", "%", "rpm", "N", "g", "N m", "W",
-			"A", "V", "A", "W", "g/W");
-	}
-	bool any_warning = false;
-	for (int i = 0; i < n; i++) {
-		const struct rotor_op *op = &ops[i];
-		char w[ROTOR_MAX_WARNINGS][200];
-		int nw = bench_warnings(&rot, &atm, volts, op, w);
-		double gpw = bench_g_per_w(op);
-		any_warning = any_warning || nw > 0;
-		if (json) {
-			cJSON *q = cJSON_CreateObject();
-			rs_json_num(q, "throttle", op->throttle);
-			rs_json_num(q, "rpm", op->rpm);
-			rs_json_num(q, "thrust_n", op->thrust_N);
-			rs_json_num(q, "torque_nm", op->torque_Nm);
-			rs_json_num(q, "shaft_power_w", op->shaft_power_w);
-			rs_json_num(q, "motor_current_a", op->motor_current_a);
-			rs_json_num(q, "motor_voltage_v", op->motor_voltage_v);
-			rs_json_num(q, "supply_current_a", op->bus_current_a);
-			rs_json_num(q, "electric_power_w", op->bus_power_w);
-			rs_json_num(q, "g_per_w", gpw);
-			cJSON *wa = cJSON_AddArrayToObject(q, "warnings");
-			for (int k = 0; k < nw; k++)
-				cJSON_AddItemToArray(wa, cJSON_CreateString(w[k]));
-			cJSON_AddItemToArray(pts, q);
-		} else if (csv) {
-			const double v[] = {op->throttle, op->rpm, op->thrust_N, op->torque_Nm, op->shaft_power_w,
-					    op->motor_current_a, op->motor_voltage_v, op->bus_current_a,
-					    op->bus_power_w, gpw};
-			char joined[ROTOR_MAX_WARNINGS * 201] = "";
-			for (size_t k = 0; k < sizeof v / sizeof *v; k++) {
-				cli_csv_num(out.f, v[k]);
-				fputc(',', out.f);
-			}
-			for (int k = 0; k < nw; k++) {
-				strcat(joined, k ? ";" : "");
-				strcat(joined, w[k]);
-			}
-			cli_csv_field(out.f, joined);
-			fputc('\n', out.f);
-		} else {
-			char gbuf[16];
-			if (isfinite(gpw))
-				snprintf(gbuf, sizeof gbuf, "%.2f", gpw);
-			else
-				snprintf(gbuf, sizeof gbuf, "-");
-			fprintf(out.f, "%8.1f %7.0f %8.3f %7.0f %8.4f %7.1f %7.2f %7.2f %7.2f %7.1f %7s\n",
-				100 * op->throttle, op->rpm, op->thrust_N, op->thrust_N / ROTOR_G0_MPS2 * 1000,
-				op->torque_Nm, op->shaft_power_w, op->motor_current_a, op->motor_voltage_v,
-				op->bus_current_a, op->bus_power_w, gbuf);
-		}
-	}
-	if (!json && !csv && any_warning) {
-		fputs("\nWarnings\n", out.f);
-		for (int i = 0; i < n; i++) {
-			char w[ROTOR_MAX_WARNINGS][200];
-			int nw = bench_warnings(&rot, &atm, volts, &ops[i], w);
-			for (int k = 0; k < nw; k++)
-				fprintf(out.f, "  %.1f %% throttle, %.0f rpm: %s\n", 100 * ops[i].throttle,
-					ops[i].rpm, w[k]);
-		}
-	}
-	if (json && !cli_json_print(out.f, root))
+	if (!bench_write(out.f, fmt, &rot, pl, alt, &atm, volts, speed, ops, n))
 		rc = CLI_FAIL;
 done:
 	rc = cli_out_end(&out, rc);
-	cJSON_Delete(root);
 	free(ops);
 	prop_model_free(pm);
 	rs_db_close(db);
