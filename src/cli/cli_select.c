@@ -57,6 +57,83 @@ static const struct optdef select_opts[] = {
 
 #define SELECT_MIN_TW 2.0
 
+/* One build of the ranking as a JSON object. */
+static cJSON *select_build_json(const struct eval_candidate *c, const struct eval_result *r, int rank, double payload)
+{
+	cJSON *b = cJSON_CreateObject();
+	cJSON_AddNumberToObject(b, "rank", rank);
+	cJSON_AddStringToObject(b, "frame", c->layout->id);
+	cJSON_AddNumberToObject(b, "rotors", c->layout->n);
+	cJSON_AddStringToObject(b, "motor", c->motor->id);
+	cJSON_AddStringToObject(b, "prop", c->env->prop->id);
+	cJSON_AddStringToObject(b, "battery", c->battery->id);
+	cJSON_AddNumberToObject(b, "cells", r->ns);
+	cJSON_AddNumberToObject(b, "parallel", r->np);
+	cJSON_AddStringToObject(b, "planet", c->env->planet->id);
+	rs_json_num(b, "payload_kg", payload);
+	rs_json_num(b, "auw_kg", r->auw_kg);
+	rs_json_num(b, "esc_rating_a", r->esc_rating_a);
+	rs_json_num(b, "span_m", r->span_m);
+	rs_json_num(b, "thrust_to_weight", r->thrust_to_weight);
+	rs_json_num(b, "hover_throttle", r->hover_throttle);
+	rs_json_num(b, "hover_rpm", r->hover_rpm);
+	rs_json_num(b, "hover_power_w", r->hover_power_w);
+	rs_json_num(b, "hover_current_a", r->hover_current_a);
+	rs_json_num(b, "max_motor_current_a", r->max_motor_current_a);
+	rs_json_num(b, "max_battery_current_a", r->max_battery_current_a);
+	rs_json_num(b, "max_tip_mach", r->max_tip_mach);
+	rs_json_num(b, "flight_time_hover_min", r->flight_time_hover_s / 60);
+	rs_json_num(b, "flight_time_mixed_min", r->flight_time_mixed_s / 60);
+	rs_json_num(b, "max_payload_kg", r->max_payload_kg);
+	rs_json_num(b, "max_tilt_deg", r->max_tilt_deg);
+	rs_json_num(b, "climb_rate_mps", r->climb_rate_mps);
+	rs_json_num(b, "max_speed_mps", r->max_speed_mps);
+	rs_json_num(b, "rotor_out_margin", r->rotor_out_margin);
+	if (r->stage == 3 && r->reason == EVAL_PASS)
+		cJSON_AddNumberToObject(b, "rotor_out_controllable", r->rotor_out_controllable);
+	else
+		cJSON_AddNullToObject(b, "rotor_out_controllable");
+	cJSON_AddStringToObject(b, "trims", r->reason == EVAL_PASS ? "ok" : r->msg);
+	return b;
+}
+
+/* The text's head: the counts, the accuracy band of the drive model, the
+ * column names. */
+static void select_print_head(FILE *f, const struct sweep_stats *st, double payload, const char *planet,
+			      const struct rs_accuracy *acc)
+{
+	fprintf(f, "%llu candidates, %llu pass (payload %.3f kg on %s, %.1f s)\n",
+		(unsigned long long)st->size, (unsigned long long)st->passed, payload, planet, st->seconds);
+	if (acc->known) {
+		char p[64], t[64], ft[64];
+		double e = acc->power_mean;
+		accuracy_band(e, acc->power_rms, p, sizeof p);
+		accuracy_band(-e / (1 + e), acc->power_rms / (1 + e), ft, sizeof ft);
+		accuracy_band(acc->thrust_mean, acc->thrust_rms, t, sizeof t);
+		fprintf(f, "drive model against test stands (%s): hover power and current %s, flight "
+			       "times %s, full-throttle thrust %s\n",
+			acc->source, p, ft, t);
+	}
+	fprintf(f, "%-4s %-7s %-22s %-14s %-26s %-5s %8s %5s %6s %8s %8s %8s %6s %6s %s\n", "rank", "frame",
+		"motor", "prop", "battery", "pack", "auw_kg", "T/W", "thr_%", "hover_W", "ft_min", "mixed", "tilt", "climb",
+		"rotor-out");
+}
+
+/* One build of the ranking as a text row. */
+static void select_print_row(FILE *f, const struct eval_candidate *c, const struct eval_result *r, int rank)
+{
+	char pack[16], rotxt[32];
+	snprintf(pack, sizeof pack, "%dS%dP", r->ns, r->np);
+	if (r->reason == EVAL_PASS)
+		snprintf(rotxt, sizeof rotxt, "%d/%d ok", r->rotor_out_controllable, c->layout->n);
+	else
+		snprintf(rotxt, sizeof rotxt, "%s", eval_reason_code(r->reason));
+	fprintf(f, "%-4d %-7s %-22s %-14s %-26s %-5s %8.3f %5.2f %6.1f %8.1f %8.1f %8.1f %6.1f %6.1f %s\n", rank,
+		c->layout->id, c->motor->id, c->env->prop->id, c->battery->id, pack, r->auw_kg, r->thrust_to_weight,
+		100 * r->hover_throttle, r->hover_power_w, r->flight_time_hover_s / 60, r->flight_time_mixed_s / 60,
+		isfinite(r->max_tilt_deg) ? r->max_tilt_deg : 0.0, isfinite(r->climb_rate_mps) ? r->climb_rate_mps : 0.0, rotxt);
+}
+
 int cmd_select(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
@@ -127,76 +204,17 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 		cli_accuracy_json(root, acc);
 		arr = cJSON_AddArrayToObject(root, "builds");
 	} else {
-		fprintf(out.f, "%llu candidates, %llu pass (payload %.3f kg on %s, %.1f s)\n",
-			(unsigned long long)sweep_stats(w)->size, (unsigned long long)sweep_stats(w)->passed, payload,
-			s.planets[0]->id, sweep_stats(w)->seconds);
-		if (acc->known) {
-			char p[64], t[64], ft[64];
-			double e = acc->power_mean;
-			accuracy_band(e, acc->power_rms, p, sizeof p);
-			accuracy_band(-e / (1 + e), acc->power_rms / (1 + e), ft, sizeof ft);
-			accuracy_band(acc->thrust_mean, acc->thrust_rms, t, sizeof t);
-			fprintf(out.f, "drive model against test stands (%s): hover power and current %s, flight "
-				       "times %s, full-throttle thrust %s\n",
-				acc->source, p, ft, t);
-		}
-		fprintf(out.f, "%-4s %-7s %-22s %-14s %-26s %-5s %8s %5s %6s %8s %8s %8s %6s %6s %s\n", "rank", "frame",
-			"motor", "prop", "battery", "pack", "auw_kg", "T/W", "thr_%", "hover_W", "ft_min", "mixed", "tilt", "climb",
-			"rotor-out");
+		select_print_head(out.f, sweep_stats(w), payload, s.planets[0]->id, acc);
 	}
 	for (int k = 0; k < n; k++) {
 		struct eval_candidate c;
 		struct eval_result r = res[k];
 		sweep_candidate(w, idx[k], &c);
 		eval_stage3(&c, &r);
-		if (arr) {
-			cJSON *b = cJSON_CreateObject();
-			cJSON_AddNumberToObject(b, "rank", k + 1);
-			cJSON_AddStringToObject(b, "frame", c.layout->id);
-			cJSON_AddNumberToObject(b, "rotors", c.layout->n);
-			cJSON_AddStringToObject(b, "motor", c.motor->id);
-			cJSON_AddStringToObject(b, "prop", c.env->prop->id);
-			cJSON_AddStringToObject(b, "battery", c.battery->id);
-			cJSON_AddNumberToObject(b, "cells", r.ns);
-			cJSON_AddNumberToObject(b, "parallel", r.np);
-			cJSON_AddStringToObject(b, "planet", c.env->planet->id);
-			rs_json_num(b, "payload_kg", payload);
-			rs_json_num(b, "auw_kg", r.auw_kg);
-			rs_json_num(b, "esc_rating_a", r.esc_rating_a);
-			rs_json_num(b, "span_m", r.span_m);
-			rs_json_num(b, "thrust_to_weight", r.thrust_to_weight);
-			rs_json_num(b, "hover_throttle", r.hover_throttle);
-			rs_json_num(b, "hover_rpm", r.hover_rpm);
-			rs_json_num(b, "hover_power_w", r.hover_power_w);
-			rs_json_num(b, "hover_current_a", r.hover_current_a);
-			rs_json_num(b, "max_motor_current_a", r.max_motor_current_a);
-			rs_json_num(b, "max_battery_current_a", r.max_battery_current_a);
-			rs_json_num(b, "max_tip_mach", r.max_tip_mach);
-			rs_json_num(b, "flight_time_hover_min", r.flight_time_hover_s / 60);
-			rs_json_num(b, "flight_time_mixed_min", r.flight_time_mixed_s / 60);
-			rs_json_num(b, "max_payload_kg", r.max_payload_kg);
-			rs_json_num(b, "max_tilt_deg", r.max_tilt_deg);
-			rs_json_num(b, "climb_rate_mps", r.climb_rate_mps);
-			rs_json_num(b, "max_speed_mps", r.max_speed_mps);
-			rs_json_num(b, "rotor_out_margin", r.rotor_out_margin);
-			if (r.stage == 3 && r.reason == EVAL_PASS)
-				cJSON_AddNumberToObject(b, "rotor_out_controllable", r.rotor_out_controllable);
-			else
-				cJSON_AddNullToObject(b, "rotor_out_controllable");
-			cJSON_AddStringToObject(b, "trims", r.reason == EVAL_PASS ? "ok" : r.msg);
-			cJSON_AddItemToArray(arr, b);
-		} else {
-			char pack[16], rotxt[32];
-			snprintf(pack, sizeof pack, "%dS%dP", r.ns, r.np);
-			if (r.reason == EVAL_PASS)
-				snprintf(rotxt, sizeof rotxt, "%d/%d ok", r.rotor_out_controllable, c.layout->n);
-			else
-				snprintf(rotxt, sizeof rotxt, "%s", eval_reason_code(r.reason));
-			fprintf(out.f, "%-4d %-7s %-22s %-14s %-26s %-5s %8.3f %5.2f %6.1f %8.1f %8.1f %8.1f %6.1f %6.1f %s\n", k + 1,
-				c.layout->id, c.motor->id, c.env->prop->id, c.battery->id, pack, r.auw_kg, r.thrust_to_weight,
-				100 * r.hover_throttle, r.hover_power_w, r.flight_time_hover_s / 60, r.flight_time_mixed_s / 60,
-				isfinite(r.max_tilt_deg) ? r.max_tilt_deg : 0.0, isfinite(r.climb_rate_mps) ? r.climb_rate_mps : 0.0, rotxt);
-		}
+		if (arr)
+			cJSON_AddItemToArray(arr, select_build_json(&c, &r, k + 1, payload));
+		else
+			select_print_row(out.f, &c, &r, k + 1);
 	}
 	if (root)
 		cli_json_print(out.f, root);
