@@ -96,6 +96,75 @@ static cJSON *scenario_json(const struct scenario *s, const struct scenario_resu
 	return j;
 }
 
+/* sim's scenarios: --scenario, else the design file's 'scenarios', a
+ * comma-separated list, each of the given duration (0: its own), into
+ * sc[0..max); 0, or the usage error's exit status. */
+static int sim_scenarios(const struct opts *o, const struct design *d, double duration, struct scenario *sc, int max,
+			 int *n)
+{
+	const char *list = cli_opt(o, "scenario") ? cli_opt(o, "scenario") : cli_opt(o, "scenarios");
+	char buf[512];
+	int ns = 0;
+	snprintf(buf, sizeof buf, "%s", list);
+	for (char *save = NULL, *t = strtok_r(buf, ", ", &save); t; t = strtok_r(NULL, ", ", &save)) {
+		struct rs_error err;
+		if (ns >= max)
+			return cli_usage_error("option --scenario: too many scenarios");
+		if (scenario_parse(t, &sc[ns], &err) != RS_OK)
+			return cli_usage_error("option --scenario: %.300s", err.msg);
+		sc[ns].duration_s = duration;
+		if (sc[ns].kind == SCN_ROTOR_OUT && sc[ns].rotor > d->rotors)
+			return cli_usage_error("option --scenario: rotor-out:%d, but the design has %d rotors",
+					       sc[ns].rotor, d->rotors);
+		ns++;
+	}
+	if (ns == 0)
+		return cli_usage_error("sim: no scenario given");
+	*n = ns;
+	return 0;
+}
+
+/* check's standard set into sc (room for FRAME_MAX_ROTORS + 3): hover,
+ * climb, the largest tilt held in steady level flight (the tilt of the
+ * maximum-speed trim: the static maximum tilt cannot be held, the vehicle
+ * accelerates and the axial inflow cuts the thrust), every rotor out. The
+ * number of scenarios. */
+static int check_scenarios(const struct design_build *b, struct scenario *sc)
+{
+	struct rs_error err;
+	rs_error_clear(&err);
+	struct trim_case tc;
+	struct trim_result tr;
+	int ns = 0;
+	trim_case_parse("max-speed", &tc, NULL, NULL, NULL);
+	trim_solve(&b->tv, &tc, &tr, &err);
+	scenario_parse("hover", &sc[ns++], &err);
+	scenario_parse("climb", &sc[ns++], &err);
+	if (tr.trimmed && tr.tilt_deg > 1) {
+		char name[40];
+		snprintf(name, sizeof name, "tilt:%.1f", floor(10 * tr.tilt_deg) / 10);
+		scenario_parse(name, &sc[ns++], &err);
+	}
+	for (int i = 0; i < b->veh.n; i++) {
+		char name[40];
+		snprintf(name, sizeof name, "rotor-out:%d", i + 1);
+		scenario_parse(name, &sc[ns++], &err);
+	}
+	return ns;
+}
+
+/* One scenario's JSON into the array, or as the whole document when there
+ * is no array (one scenario on one planet); the document. */
+static cJSON *scenario_add_json(cJSON *root, cJSON *arr, cJSON *j)
+{
+	if (arr) {
+		cJSON_AddItemToArray(arr, j);
+		return root;
+	}
+	cJSON_Delete(root);
+	return j;
+}
+
 /* The scenarios of sim (--scenario) or check (the standard set) on each
  * planet. A case whose simulation fails (the integrator gives up) is a
  * verdict of its own, "solver failed", and the others still run; a time
@@ -143,32 +212,8 @@ static int run_scenarios(const struct opts *o, const struct globals *g, const ch
 		}
 	}
 	if (!check) {
-		/* --scenario, else the design file's scenarios: a comma-separated list */
-		const char *list = cli_opt(&oo, "scenario") ? cli_opt(&oo, "scenario") : cli_opt(&oo, "scenarios");
-		char buf[512];
-		snprintf(buf, sizeof buf, "%s", list);
-		for (char *save = NULL, *t = strtok_r(buf, ", ", &save); t; t = strtok_r(NULL, ", ", &save)) {
-			struct rs_error err;
-			if (ns >= (int)(sizeof sc / sizeof sc[0])) {
-				rc = cli_usage_error("option --scenario: too many scenarios");
-				goto done;
-			}
-			if (scenario_parse(t, &sc[ns], &err) != RS_OK) {
-				rc = cli_usage_error("option --scenario: %.300s", err.msg);
-				goto done;
-			}
-			sc[ns].duration_s = duration;
-			if (sc[ns].kind == SCN_ROTOR_OUT && sc[ns].rotor > d.rotors) {
-				rc = cli_usage_error("option --scenario: rotor-out:%d, but the design has %d rotors",
-						 sc[ns].rotor, d.rotors);
-				goto done;
-			}
-			ns++;
-		}
-		if (ns == 0) {
-			rc = cli_usage_error("sim: no scenario given");
+		if ((rc = sim_scenarios(&oo, &d, duration, sc, (int)(sizeof sc / sizeof sc[0]), &ns)))
 			goto done;
-		}
 		if (cli_opt(&oo, "out")) {
 			if (np > 1 || ns > 1) {
 				rc = cli_usage_error("sim: --out takes one scenario on one planet");
@@ -204,27 +249,7 @@ static int run_scenarios(const struct opts *o, const struct globals *g, const ch
 			fprintf(out.f, "%s%s on %s: %d rotors, all-up mass %.3f kg\n", p ? "\n" : "",
 				d.layout ? d.layout->id : "flat ring", planets[p]->id, b.veh.n, b.veh.mass_kg);
 		if (check) {
-			/* the standard set: hover, climb, the largest tilt held in steady
-			 * level flight (the tilt of the maximum-speed trim: the static
-			 * maximum tilt cannot be held, the vehicle accelerates and the
-			 * axial inflow cuts the thrust), every rotor out */
-			struct trim_case tc;
-			struct trim_result tr;
-			trim_case_parse("max-speed", &tc, NULL, NULL, NULL);
-			trim_solve(&b.tv, &tc, &tr, &err);
-			ns = 0;
-			scenario_parse("hover", &sc[ns++], &err);
-			scenario_parse("climb", &sc[ns++], &err);
-			if (tr.trimmed && tr.tilt_deg > 1) {
-				char name[40];
-				snprintf(name, sizeof name, "tilt:%.1f", floor(10 * tr.tilt_deg) / 10);
-				scenario_parse(name, &sc[ns++], &err);
-			}
-			for (int i = 0; i < b.veh.n; i++) {
-				char name[40];
-				snprintf(name, sizeof name, "rotor-out:%d", i + 1);
-				scenario_parse(name, &sc[ns++], &err);
-			}
+			ns = check_scenarios(&b, sc);
 			if (!json && check)
 				fprintf(out.f, "%s on %s: %d rotors, all-up mass %.3f kg\n",
 					d.layout ? d.layout->id : "flat ring", planets[p]->id, b.veh.n, b.veh.mass_kg);
@@ -241,17 +266,10 @@ static int run_scenarios(const struct opts *o, const struct globals *g, const ch
 				solver_failed(&r, &err);
 				failed++;
 			}
-			if (json) {
-				cJSON *j = scenario_json(&sc[k], &r, np > 1 ? planets[p]->id : NULL);
-				if (arr)
-					cJSON_AddItemToArray(arr, j);
-				else {
-					cJSON_Delete(root);
-					root = j;
-				}
-			} else {
+			if (json)
+				root = scenario_add_json(root, arr, scenario_json(&sc[k], &r, np > 1 ? planets[p]->id : NULL));
+			else
 				fprintf(out.f, "%-14s %-24s %s\n", sc[k].name, r.verdict, r.detail);
-			}
 		}
 		design_build_free(&b);
 	}
