@@ -29,9 +29,8 @@ CLI_FILE_MAX=500
 FUNC_MAX=150
 # Functions allowed over FUNC_MAX for now: the solver and controller loops
 # below the commands (one control law, one integration, one solve each), not
-# yet split; and four commands (cmd_rotor, cmd_select, run_scenarios,
-# sweep_main) still to be cut into steps. The list may only shrink.
-FUNC_EXCEPT='cmd_rotor cmd_select run_scenarios sweep_main ctrl_step scenario_run sim_run validate_prop_compute alloc_solve_ex solve_direct'
+# yet split. The list may only shrink.
+FUNC_EXCEPT='ctrl_step scenario_run sim_run validate_prop_compute alloc_solve_ex solve_direct'
 
 check() { # SRC_DIR: prints each violation, returns 1 if any
 	src=$1

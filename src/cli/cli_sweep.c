@@ -217,6 +217,55 @@ int cmd_sweep(int argc, char **argv, const struct globals *g)
 #endif
 }
 
+/* The CSV stream of --out: a device or a pipe written directly (renaming
+ * over it would replace the device node), without checkpoints; else a
+ * temporary file in tmp renamed into place at the end (a checkpointed run
+ * keeps its partial stream under a fixed name, reopened to resume). 0, or
+ * the usage error's exit status; no --out: *csv stays NULL. */
+static int sweep_open_out(const char *out, const struct sweep_run_opts *ro, char *tmp, size_t ntmp, FILE **csv,
+			  bool *direct)
+{
+	if (out && outfile_is_special(out)) {
+		if (ro->checkpoint)
+			return cli_usage_error("sweep: --checkpoint needs --out to be a regular file, not %s", out);
+		if (!(*csv = fopen(out, "w")))
+			return cli_usage_error("%s: cannot write: %s", out, strerror(errno));
+		*direct = true;
+	} else if (out) {
+		if (ro->checkpoint)
+			snprintf(tmp, ntmp, "%s.partial", out);
+		else
+			snprintf(tmp, ntmp, "%s.tmp-%ld", out, (long)getpid());
+		*csv = fopen(tmp, ro->resume ? "r+" : "w");
+		if (!*csv) {
+			int rc = cli_usage_error("%s: cannot %s: %s", ro->resume ? tmp : out,
+						 ro->resume ? "open the partial output to resume" : "write", strerror(errno));
+			tmp[0] = '\0';
+			return rc;
+		}
+	}
+	return 0;
+}
+
+/* The side files next to --out once the stream is in place: the closed-loop
+ * checks of the top K first (checks; a shard's top is not the sweep's: merge
+ * runs them), a shard's rankings and fronts (for merge --space), top,
+ * pareto, checks and the summary. 0, or the exit status. */
+static int sweep_side_files(const char *out, struct sweep *w, bool shard, int checks, int threads)
+{
+	struct rs_error err;
+	int rc;
+	rs_error_clear(&err);
+	if (sweep_run_checks(w, checks, threads, &err) != RS_OK)
+		return cli_report_error(&err);
+	if (shard && (rc = cli_write_side(out, "state.bin", w)))
+		return rc;
+	if ((rc = cli_write_side(out, "top.csv", w)) || (rc = cli_write_side(out, "pareto.csv", w)) ||
+	    (checks > 0 && (rc = cli_write_side(out, "checks.csv", w))) || (rc = cli_write_side(out, "summary.json", w)))
+		return rc;
+	return 0;
+}
+
 static int sweep_main(int argc, char **argv, const struct globals *g, int rank)
 {
 	struct opts o;
@@ -291,32 +340,8 @@ static int sweep_main(int argc, char **argv, const struct globals *g, int rank)
 #ifdef RS_MPI
 	ro.mpi = true;
 #endif
-	if (cli_opt(&o, "out") && outfile_is_special(cli_opt(&o, "out"))) {
-		/* a device or a pipe: written directly (renaming over it would
-		 * replace the device node), without checkpoints */
-		if (ro.checkpoint) {
-			rc = cli_usage_error("sweep: --checkpoint needs --out to be a regular file, not %s", cli_opt(&o, "out"));
-			goto done;
-		}
-		if (!(csv = fopen(cli_opt(&o, "out"), "w"))) {
-			rc = cli_usage_error("%s: cannot write: %s", cli_opt(&o, "out"), strerror(errno));
-			goto done;
-		}
-		direct = true;
-	} else if (cli_opt(&o, "out")) {
-		/* a checkpointed run keeps its partial stream under a fixed name */
-		if (ro.checkpoint)
-			snprintf(tmp, sizeof tmp, "%s.partial", cli_opt(&o, "out"));
-		else
-			snprintf(tmp, sizeof tmp, "%s.tmp-%ld", cli_opt(&o, "out"), (long)getpid());
-		csv = fopen(tmp, ro.resume ? "r+" : "w");
-		if (!csv) {
-			rc = cli_usage_error("%s: cannot %s: %s", ro.resume ? tmp : cli_opt(&o, "out"),
-					 ro.resume ? "open the partial output to resume" : "write", strerror(errno));
-			tmp[0] = '\0';
-			goto done;
-		}
-	}
+	if ((rc = sweep_open_out(cli_opt(&o, "out"), &ro, tmp, sizeof tmp, &csv, &direct)))
+		goto done;
 	ro.csv = csv ? csv : stdout;
 	struct sigaction sa, old;
 	memset(&sa, 0, sizeof sa);
@@ -356,20 +381,7 @@ static int sweep_main(int argc, char **argv, const struct globals *g, int rank)
 			goto done;
 		if (ro.checkpoint)
 			remove(ro.checkpoint);
-		/* the closed-loop checks of the top K (default: the space's top;
-		 * a shard's top is not the sweep's: merge runs them) */
-		if (checks < 0)
-			checks = sn ? 0 : s.top;
-		if (sweep_run_checks(w, checks, threads, &err) != RS_OK) {
-			rc = cli_report_error(&err);
-			goto done;
-		}
-		/* a shard's rankings and fronts, for merge --space */
-		if (sn && (rc = cli_write_side(cli_opt(&o, "out"), "state.bin", w)))
-			goto done;
-		if ((rc = cli_write_side(cli_opt(&o, "out"), "top.csv", w)) || (rc = cli_write_side(cli_opt(&o, "out"), "pareto.csv", w)) ||
-		    (checks > 0 && (rc = cli_write_side(cli_opt(&o, "out"), "checks.csv", w))) ||
-		    (rc = cli_write_side(cli_opt(&o, "out"), "summary.json", w)))
+		if ((rc = sweep_side_files(cli_opt(&o, "out"), w, sn > 0, checks < 0 ? (sn ? 0 : s.top) : checks, threads)))
 			goto done;
 		sweep_summary_text(stdout, &s, w);
 	} else if (fflush(stdout) != 0) {
