@@ -182,6 +182,18 @@ bool cli_begin(int argc, char **argv, const struct optdef *defs, const char *hel
 	return false;
 }
 
+bool cli_begin_noargs(int argc, char **argv, const struct optdef *defs, const char *help, const char *cmd,
+		      struct opts *o, int *rc)
+{
+	if (cli_begin(argc, argv, defs, help, cmd, o, rc))
+		return true;
+	if (o->npos) {
+		*rc = cli_usage_error("%s: unexpected argument '%s'", cmd, o->pos[0]);
+		return true;
+	}
+	return false;
+}
+
 const char *cli_opt(const struct opts *o, const char *name)
 {
 	int k = cli_opt_index(o->defs, name, strlen(name));

@@ -114,6 +114,10 @@ int cli_parse_opts(int argc, char **argv, const struct optdef *defs, struct opts
 		      const char *cmd);
 bool cli_begin(int argc, char **argv, const struct optdef *defs, const char *help, const char *cmd,
 	       struct opts *o, int *rc);
+/* cli_begin for a command that takes no positional argument: the first one
+ * is a usage error. */
+bool cli_begin_noargs(int argc, char **argv, const struct optdef *defs, const char *help, const char *cmd,
+		      struct opts *o, int *rc);
 int cli_opt_index(const struct optdef *defs, const char *name, size_t len);
 const char *cli_opt(const struct opts *o, const char *name);
 bool cli_flag(const struct opts *o, const char *name);
@@ -136,6 +140,12 @@ void cli_csv_num(FILE *f, double v);
 extern const char *const cli_design_keys[];
 int cli_read_ini(const char *path, struct opts *o, struct ini_ctx *c);
 void cli_ini_free(struct ini_ctx *c);
+/* The design file of a command, when one is given (o->pos[0]), read into o
+ * (cli_read_ini); on failure c is freed and the exit status returned. */
+int cli_read_design_file(struct opts *o, struct ini_ctx *c);
+/* design_same_vehicle over the planets: 0, or the error reported and its
+ * exit status. */
+int cli_same_vehicle(struct design *d, const struct planet *const *planets, int np, const struct rs_db *db);
 int cli_opt_list(const struct opts *o, const char *name, enum unit_kind kind, int nmin, int nmax,
 		    double *v, int *count);
 int cli_design_from(const struct opts *o, const struct rs_db *db, const char *cmd, struct design *d,

@@ -58,10 +58,8 @@ int cmd_control(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	int rc;
-	if (cli_begin(argc, argv, control_opts, control_help, "control", &o, &rc))
+	if (cli_begin_noargs(argc, argv, control_opts, control_help, "control", &o, &rc))
 		return rc;
-	if (o.npos)
-		return cli_usage_error("control: unexpected argument '%s'", o.pos[0]);
 	static const char *const required[] = {"frame", "arm", "mass", "max-thrust", "km"};
 	for (size_t i = 0; i < sizeof required / sizeof *required; i++)
 		if (!cli_opt(&o, required[i]))

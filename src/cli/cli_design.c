@@ -152,6 +152,23 @@ int cli_opt_list(const struct opts *o, const char *name, enum unit_kind kind, in
 	return CLI_OK;
 }
 
+int cli_read_design_file(struct opts *o, struct ini_ctx *c)
+{
+	int rc = CLI_OK;
+	if (o->npos == 1 && (rc = cli_read_ini(o->pos[0], o, c)))
+		cli_ini_free(c);
+	return rc;
+}
+
+int cli_same_vehicle(struct design *d, const struct planet *const *planets, int np, const struct rs_db *db)
+{
+	struct rs_error err;
+	rs_error_clear(&err);
+	if (design_same_vehicle(d, planets, np, db, &err) != RS_OK)
+		return cli_report_error(&err);
+	return CLI_OK;
+}
+
 int cli_design_from(const struct opts *o, const struct rs_db *db, const char *cmd, struct design *d,
 		       const struct planet **planets, int *nplanets)
 {

@@ -165,10 +165,8 @@ int cmd_point(int argc, char **argv, const struct globals *g)
 		return rc;
 	if (o.npos > 1)
 		return cli_usage_error("point: one design file at most, got '%s' and '%s'", o.pos[0], o.pos[1]);
-	if (o.npos == 1 && (rc = cli_read_ini(o.pos[0], &o, &ini))) {
-		cli_ini_free(&ini);
+	if ((rc = cli_read_design_file(&o, &ini)))
 		return rc;
-	}
 	struct rs_db *db = cli_open_db(g, &rc);
 	struct point_result res[MAX_PLANETS];
 	const struct planet *planets[MAX_PLANETS];
@@ -182,14 +180,8 @@ int cmd_point(int argc, char **argv, const struct globals *g)
 		goto done;
 	/* The same vehicle on every planet: ESCs rated for the largest
 	 * full-throttle current of any of them. */
-	{
-		struct rs_error err;
-		rs_error_clear(&err);
-		if (design_same_vehicle(&d, planets, np, db, &err) != RS_OK) {
-			rc = cli_report_error(&err);
-			goto done;
-		}
-	}
+	if ((rc = cli_same_vehicle(&d, planets, np, db)))
+		goto done;
 	for (int i = 0; i < np; i++) {
 		struct rs_error err;
 		rs_error_clear(&err);

@@ -59,10 +59,8 @@ int cmd_prop(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	int rc;
-	if (cli_begin(argc, argv, prop_opts, prop_help, "prop", &o, &rc))
+	if (cli_begin_noargs(argc, argv, prop_opts, prop_help, "prop", &o, &rc))
 		return rc;
-	if (o.npos)
-		return cli_usage_error("prop: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "prop"))
 		return cli_usage_error("prop: --prop ID is required");
 	static double rpm[MAX_RPM_POINTS];
@@ -173,10 +171,8 @@ int cmd_motor(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	int rc;
-	if (cli_begin(argc, argv, motor_opts, motor_help, "motor", &o, &rc))
+	if (cli_begin_noargs(argc, argv, motor_opts, motor_help, "motor", &o, &rc))
 		return rc;
-	if (o.npos)
-		return cli_usage_error("motor: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "motor") || !cli_opt(&o, "volts"))
 		return cli_usage_error("motor: --motor ID and --volts V are required");
 	if (!!cli_opt(&o, "torque") == !!cli_opt(&o, "current"))

@@ -178,10 +178,8 @@ int cmd_report(int argc, char **argv, const struct globals *g)
 		return rc;
 	if (o.npos > 1)
 		return cli_usage_error("report: one design file at most, got '%s' and '%s'", o.pos[0], o.pos[1]);
-	if (o.npos == 1 && (rc = cli_read_ini(o.pos[0], &o, &ini))) {
-		cli_ini_free(&ini);
+	if ((rc = cli_read_design_file(&o, &ini)))
 		return rc;
-	}
 	char dir[PATH_MAX];
 	if (cli_opt(&o, "out"))
 		snprintf(dir, sizeof dir, "%s", cli_opt(&o, "out"));

@@ -317,10 +317,8 @@ int cmd_rotor(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	int rc;
-	if (cli_begin(argc, argv, rotor_opts, rotor_help, "rotor", &o, &rc))
+	if (cli_begin_noargs(argc, argv, rotor_opts, rotor_help, "rotor", &o, &rc))
 		return rc;
-	if (o.npos)
-		return cli_usage_error("rotor: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "motor") || !cli_opt(&o, "prop") || !cli_opt(&o, "volts"))
 		return cli_usage_error("rotor: --motor ID, --prop ID and --volts V are required");
 	int modes = !!cli_opt(&o, "throttle") + !!cli_opt(&o, "thrust") + !!cli_opt(&o, "rpm");

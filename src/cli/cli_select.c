@@ -138,10 +138,8 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
 	int rc;
-	if (cli_begin(argc, argv, select_opts, select_help, "select", &o, &rc))
+	if (cli_begin_noargs(argc, argv, select_opts, select_help, "select", &o, &rc))
 		return rc;
-	if (o.npos)
-		return cli_usage_error("select: unexpected argument '%s'", o.pos[0]);
 	if (!cli_opt(&o, "payload"))
 		return cli_usage_error("select: --payload is required");
 	double payload = 0, tmin = 0, span = INFINITY;

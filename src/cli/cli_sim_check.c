@@ -177,10 +177,8 @@ static int run_scenarios(const struct opts *o, const struct globals *g, const ch
 	struct opts oo = *o;
 	if (oo.npos > 1)
 		return cli_usage_error("%s: one design file at most", cmd);
-	if (oo.npos == 1 && (rc = cli_read_ini(oo.pos[0], &oo, &ini))) {
-		cli_ini_free(&ini);
+	if ((rc = cli_read_design_file(&oo, &ini)))
 		return rc;
-	}
 	struct rs_db *db = cli_open_db(g, &rc);
 	const struct planet *planets[MAX_PLANETS];
 	struct design d;
@@ -203,14 +201,8 @@ static int run_scenarios(const struct opts *o, const struct globals *g, const ch
 	}
 	if (!check && (rc = cli_opt_value(&oo, "duration", UNIT_TIME, 0.01, 3600, &duration)))
 		goto done;
-	{
-		struct rs_error err;
-		rs_error_clear(&err);
-		if (design_same_vehicle(&d, planets, np, db, &err) != RS_OK) {
-			rc = cli_report_error(&err);
-			goto done;
-		}
-	}
+	if ((rc = cli_same_vehicle(&d, planets, np, db)))
+		goto done;
 	if (!check) {
 		if ((rc = sim_scenarios(&oo, &d, duration, sc, (int)(sizeof sc / sizeof sc[0]), &ns)))
 			goto done;

@@ -183,10 +183,8 @@ int cmd_trim(int argc, char **argv, const struct globals *g)
 		return rc;
 	if (o.npos > 1)
 		return cli_usage_error("trim: one design file at most");
-	if (o.npos == 1 && (rc = cli_read_ini(o.pos[0], &o, &ini))) {
-		cli_ini_free(&ini);
+	if ((rc = cli_read_design_file(&o, &ini)))
 		return rc;
-	}
 	struct rs_db *db = cli_open_db(g, &rc);
 	const struct planet *planets[MAX_PLANETS];
 	struct design d;
@@ -204,14 +202,8 @@ int cmd_trim(int argc, char **argv, const struct globals *g)
 	}
 	if ((rc = parse_cases(cli_opt(&o, "case"), d.rotors, req, &nreq)))
 		goto done;
-	{
-		struct rs_error err;
-		rs_error_clear(&err);
-		if (design_same_vehicle(&d, planets, np, db, &err) != RS_OK) {
-			rc = cli_report_error(&err);
-			goto done;
-		}
-	}
+	if ((rc = cli_same_vehicle(&d, planets, np, db)))
+		goto done;
 	if (!cli_out_open(&out)) {
 		rc = CLI_FAIL;
 		goto done;

@@ -9,6 +9,7 @@
 #include "csvdb.h"
 #include "drive.h"
 #include "esc.h"
+#include "jsonout.h"
 #include "root.h"
 
 void validate_motor_defaults(struct validate_motor_opts *o)
@@ -229,7 +230,6 @@ static enum rs_status print_json(const struct validate_motor_summary *s, FILE *o
 				 struct rs_error *err)
 {
 	enum rs_status st = RS_OK;
-	char *text = NULL;
 	cJSON *root = cJSON_CreateObject(), *ov = NULL, *arr = NULL, *rules = NULL;
 	if (!root || !(ov = stats_json(&s->overall)))
 		goto oom;
@@ -259,15 +259,11 @@ static enum rs_status print_json(const struct validate_motor_summary *s, FILE *o
 	cJSON_AddNumberToObject(rules, "min_torque_nm", s->opts.min_torque_Nm);
 	cJSON_AddBoolToObject(rules, "skip_pi_mismatch", s->opts.skip_pi_mismatch);
 	cJSON_AddStringToObject(rules, "supply_voltage", "p_over_i_v");
-	if (!(text = cJSON_PrintUnformatted(root)))
-		goto oom;
-	if (fprintf(out, "%s\n", text) < 0)
-		st = rs_error_set(err, RS_EIO, NULL, 0, 0, "cannot write the JSON report");
+	st = rs_json_write_line(out, root, "the JSON report", err);
 	goto done;
 oom:
 	st = rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 done:
-	cJSON_free(text);
 	cJSON_Delete(root);
 	return st;
 }

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "csvdb.h"
+#include "jsonout.h"
 
 /* The UIUC tests were run in a laboratory in Urbana, Illinois (field
  * elevation about 220 m); the data files give no temperature or pressure,
@@ -314,7 +315,6 @@ static enum rs_status print_json(FILE *out, const struct validate_prop_summary *
 				 const struct validate_prop_summary *b, struct rs_error *err)
 {
 	enum rs_status st = RS_OK;
-	char *txt = NULL;
 	cJSON *root = cJSON_CreateObject(), *props = NULL;
 	if (!root)
 		goto oom;
@@ -360,15 +360,11 @@ static enum rs_status print_json(FILE *out, const struct validate_prop_summary *
 			cJSON_AddNumberToObject(o, "apc_cp_mean", r->apc_cp_mean);
 		}
 	}
-	if (!(txt = cJSON_PrintUnformatted(root)))
-		goto oom;
-	if (fprintf(out, "%s\n", txt) < 0)
-		st = rs_error_set(err, RS_EIO, NULL, 0, 0, "cannot write the validation output");
+	st = rs_json_write_line(out, root, "the validation output", err);
 	goto done;
 oom:
 	st = rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 done:
-	free(txt);
 	cJSON_Delete(root);
 	return st;
 }

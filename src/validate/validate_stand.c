@@ -502,7 +502,6 @@ static void drive_json(cJSON *o, const struct vstand_drive *d)
 static enum rs_status print_json(const struct vstand_summary *s, FILE *out, struct rs_error *err)
 {
 	enum rs_status st = RS_OK;
-	char *text = NULL;
 	cJSON *root = cJSON_CreateObject(), *o, *arr, *c;
 	if (!root || !(o = cJSON_AddObjectToObject(root, "overall")))
 		goto oom;
@@ -536,15 +535,11 @@ static enum rs_status print_json(const struct vstand_summary *s, FILE *out, stru
 			goto oom;
 		drive_json(ld, &t->loo_drive);
 	}
-	if (!(text = cJSON_PrintUnformatted(root)))
-		goto oom;
-	if (fprintf(out, "%s\n", text) < 0)
-		st = rs_error_set(err, RS_EIO, NULL, 0, 0, "cannot write the JSON report");
+	st = rs_json_write_line(out, root, "the JSON report", err);
 	goto done;
 oom:
 	st = rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 done:
-	cJSON_free(text);
 	cJSON_Delete(root);
 	return st;
 }
