@@ -122,6 +122,140 @@ void validate_prop_summary_free(struct validate_prop_summary *s)
 	s->nrows = 0;
 }
 
+/* Squared relative errors and counts summed over the props. */
+struct vp_totals {
+	double s_ct, s_cp, c_ct, c_cp, a_ct, a_cp, p_ct, p_cp; /* static, commercial, advance, APC */
+	double slope_sum, slope_abs, t_eval;
+	size_t n_pts, n_com, n_adv, n_apc, n_slope, n_eval;
+};
+
+/* One prop's static table (UIUC): its row's errors, their RMS and mean, and
+ * the slope of the CT error against rpm; into the totals. */
+static void check_static(const struct prop_model *m, const struct atmosphere *atm, const struct prop *p,
+			 const struct validate_prop_table *ts, struct validate_prop_row *row, struct vp_totals *t)
+{
+	struct prop_point pt;
+	double se = 0, sc = 0, me = 0, mc = 0;
+	double sx = 0, sy = 0, sxx = 0, sxy = 0;
+	for (size_t i = 0; i < ts->n; i++) {
+		double t0 = now_us();
+		prop_eval(m, atm, ts->rpm[i], 0.0, &pt);
+		t->t_eval += now_us() - t0;
+		t->n_eval++;
+		double et = pt.ct / ts->ct[i] - 1.0, ep = pt.cp / ts->cp[i] - 1.0;
+		se += et * et;
+		sc += ep * ep;
+		me += et;
+		mc += ep;
+		double x = ts->rpm[i] / 1000.0;
+		sx += x;
+		sy += et;
+		sxx += x * x;
+		sxy += x * et;
+	}
+	double nn = (double)ts->n;
+	row->n_static = ts->n;
+	if (ts->n > 0) {
+		row->ct_rms = sqrt(se / nn);
+		row->cp_rms = sqrt(sc / nn);
+		row->ct_mean = me / nn;
+		row->cp_mean = mc / nn;
+	}
+	double den = nn * sxx - sx * sx;
+	if (ts->n >= 3 && den > 0) {
+		row->ct_slope_pct_per_krpm = 100.0 * (nn * sxy - sx * sy) / den;
+		t->slope_sum += row->ct_slope_pct_per_krpm;
+		t->slope_abs += fabs(row->ct_slope_pct_per_krpm);
+		t->n_slope++;
+	}
+	t->s_ct += se;
+	t->s_cp += sc;
+	t->n_pts += ts->n;
+	if (!p->research) {
+		t->c_ct += se;
+		t->c_cp += sc;
+		t->n_com += ts->n;
+	}
+}
+
+/* One prop's advance-ratio table against the static one at the same rpm
+ * (the errors relative to the static coefficients; points past
+ * VALIDATE_PROP_J_MAX or near zero thrust left out). */
+static void check_advance(const struct prop_model *m, const struct atmosphere *atm, const struct prop *p,
+			  const struct validate_prop_table *ts, const struct validate_prop_table *ta,
+			  struct validate_prop_row *row, struct vp_totals *t)
+{
+	struct prop_point pt;
+	double se = 0, sc = 0;
+	size_t used = 0;
+	for (size_t i = 0; i < ta->n; i++) {
+		double ct0 = static_at(ts, ts->ct, ta->rpm[i]);
+		double cp0 = static_at(ts, ts->cp, ta->rpm[i]);
+		if (!(ta->J[i] <= VALIDATE_PROP_J_MAX) ||
+		    !(ta->ct[i] > VALIDATE_PROP_CT_FRACTION * ct0))
+			continue;
+		double v = ta->J[i] * ta->rpm[i] / 60.0 * p->diameter_m;
+		prop_eval(m, atm, ta->rpm[i], v, &pt);
+		double et = (pt.ct - ta->ct[i]) / ct0, ep = (pt.cp - ta->cp[i]) / cp0;
+		se += et * et;
+		sc += ep * ep;
+		used++;
+	}
+	row->n_advance = used;
+	if (used) {
+		row->advance_ct_rms = sqrt(se / (double)used);
+		row->advance_cp_rms = sqrt(sc / (double)used);
+	}
+	t->a_ct += se;
+	t->a_cp += sc;
+	t->n_adv += used;
+}
+
+/* One prop's APC PER3 static table. */
+static void check_apc(const struct prop_model *m, const struct atmosphere *atm, const struct validate_prop_table *tp,
+		      struct validate_prop_row *row, struct vp_totals *t)
+{
+	struct prop_point pt;
+	double se = 0, sc = 0, me = 0, mc = 0;
+	for (size_t i = 0; i < tp->n; i++) {
+		prop_eval(m, atm, tp->rpm[i], 0.0, &pt);
+		double et = pt.ct / tp->ct[i] - 1.0, ep = pt.cp / tp->cp[i] - 1.0;
+		se += et * et;
+		sc += ep * ep;
+		me += et;
+		mc += ep;
+	}
+	row->n_apc = tp->n;
+	if (tp->n) {
+		row->apc_ct_rms = sqrt(se / (double)tp->n);
+		row->apc_cp_rms = sqrt(sc / (double)tp->n);
+		row->apc_ct_mean = me / (double)tp->n;
+		row->apc_cp_mean = mc / (double)tp->n;
+	}
+	t->p_ct += se;
+	t->p_cp += sc;
+	t->n_apc += tp->n;
+}
+
+/* The summary's figures from the totals. */
+static void summarise(const struct vp_totals *t, struct validate_prop_summary *out)
+{
+	out->n_points = t->n_pts;
+	out->ct_rms = t->n_pts ? sqrt(t->s_ct / (double)t->n_pts) : 0;
+	out->cp_rms = t->n_pts ? sqrt(t->s_cp / (double)t->n_pts) : 0;
+	out->commercial_ct_rms = t->n_com ? sqrt(t->c_ct / (double)t->n_com) : 0;
+	out->commercial_cp_rms = t->n_com ? sqrt(t->c_cp / (double)t->n_com) : 0;
+	out->ct_slope_pct_per_krpm = t->n_slope ? t->slope_sum / (double)t->n_slope : 0;
+	out->ct_slope_abs_pct_per_krpm = t->n_slope ? t->slope_abs / (double)t->n_slope : 0;
+	out->n_advance = t->n_adv;
+	out->advance_ct_rms = t->n_adv ? sqrt(t->a_ct / (double)t->n_adv) : 0;
+	out->advance_cp_rms = t->n_adv ? sqrt(t->a_cp / (double)t->n_adv) : 0;
+	out->n_apc = t->n_apc;
+	out->apc_ct_rms = t->n_apc ? sqrt(t->p_ct / (double)t->n_apc) : 0;
+	out->apc_cp_rms = t->n_apc ? sqrt(t->p_cp / (double)t->n_apc) : 0;
+	out->us_per_eval = t->n_eval ? t->t_eval / (double)t->n_eval : 0;
+}
+
 enum rs_status validate_prop_compute(const struct prop *props, size_t n, const char *data_dir,
 				     const char *kind, const struct prop_bemt_opts *opts,
 				     struct validate_prop_summary *out, struct rs_error *err)
@@ -131,9 +265,7 @@ enum rs_status validate_prop_compute(const struct prop *props, size_t n, const c
 	char afdir[1024], path[1200];
 	struct prop_model *m = NULL;
 	struct validate_prop_table ts = {0}, ta = {0}, tp = {0};
-	double s_ct = 0, s_cp = 0, c_ct = 0, c_cp = 0, a_ct = 0, a_cp = 0, p_ct = 0, p_cp = 0;
-	double slope_sum = 0, slope_abs = 0, t_eval = 0;
-	size_t n_pts = 0, n_com = 0, n_adv = 0, n_apc = 0, n_slope = 0, n_eval = 0;
+	struct vp_totals t = {0};
 
 	memset(out, 0, sizeof *out);
 	snprintf(out->model, sizeof out->model, "%s", kind ? kind : "bemt");
@@ -161,123 +293,29 @@ enum rs_status validate_prop_compute(const struct prop *props, size_t n, const c
 		snprintf(row->id, sizeof row->id, "%s", p->id);
 		snprintf(row->family, sizeof row->family, "%s", p->family);
 		row->research = p->research;
-		struct prop_point pt;
 		if (has_s) {
 			if ((st = validate_prop_table_read(sp, false, &ts, err)))
 				goto done;
-			double se = 0, sc = 0, me = 0, mc = 0;
-			double sx = 0, sy = 0, sxx = 0, sxy = 0;
-			for (size_t i = 0; i < ts.n; i++) {
-				double t0 = now_us();
-				prop_eval(m, &atm, ts.rpm[i], 0.0, &pt);
-				t_eval += now_us() - t0;
-				n_eval++;
-				double et = pt.ct / ts.ct[i] - 1.0, ep = pt.cp / ts.cp[i] - 1.0;
-				se += et * et;
-				sc += ep * ep;
-				me += et;
-				mc += ep;
-				double x = ts.rpm[i] / 1000.0;
-				sx += x;
-				sy += et;
-				sxx += x * x;
-				sxy += x * et;
-			}
-			double nn = (double)ts.n;
-			row->n_static = ts.n;
-			if (ts.n > 0) {
-				row->ct_rms = sqrt(se / nn);
-				row->cp_rms = sqrt(sc / nn);
-				row->ct_mean = me / nn;
-				row->cp_mean = mc / nn;
-			}
-			double den = nn * sxx - sx * sx;
-			if (ts.n >= 3 && den > 0) {
-				row->ct_slope_pct_per_krpm = 100.0 * (nn * sxy - sx * sy) / den;
-				slope_sum += row->ct_slope_pct_per_krpm;
-				slope_abs += fabs(row->ct_slope_pct_per_krpm);
-				n_slope++;
-			}
-			s_ct += se;
-			s_cp += sc;
-			n_pts += ts.n;
-			if (!p->research) {
-				c_ct += se;
-				c_cp += sc;
-				n_com += ts.n;
-			}
+			check_static(m, &atm, p, &ts, row, &t);
 			out->n_props++;
 		}
 		if (has_a && ts.n > 0) {
 			if ((st = validate_prop_table_read(path, true, &ta, err)))
 				goto done;
-			double se = 0, sc = 0;
-			size_t used = 0;
-			for (size_t i = 0; i < ta.n; i++) {
-				double ct0 = static_at(&ts, ts.ct, ta.rpm[i]);
-				double cp0 = static_at(&ts, ts.cp, ta.rpm[i]);
-				if (!(ta.J[i] <= VALIDATE_PROP_J_MAX) ||
-				    !(ta.ct[i] > VALIDATE_PROP_CT_FRACTION * ct0))
-					continue;
-				double v = ta.J[i] * ta.rpm[i] / 60.0 * p->diameter_m;
-				prop_eval(m, &atm, ta.rpm[i], v, &pt);
-				double et = (pt.ct - ta.ct[i]) / ct0, ep = (pt.cp - ta.cp[i]) / cp0;
-				se += et * et;
-				sc += ep * ep;
-				used++;
-			}
-			row->n_advance = used;
-			if (used) {
-				row->advance_ct_rms = sqrt(se / (double)used);
-				row->advance_cp_rms = sqrt(sc / (double)used);
-			}
-			a_ct += se;
-			a_cp += sc;
-			n_adv += used;
+			check_advance(m, &atm, p, &ts, &ta, row, &t);
 			validate_prop_table_free(&ta);
 		}
 		if (has_p) {
 			if ((st = validate_prop_table_read(ap, false, &tp, err)))
 				goto done;
-			double se = 0, sc = 0, me = 0, mc = 0;
-			for (size_t i = 0; i < tp.n; i++) {
-				prop_eval(m, &atm, tp.rpm[i], 0.0, &pt);
-				double et = pt.ct / tp.ct[i] - 1.0, ep = pt.cp / tp.cp[i] - 1.0;
-				se += et * et;
-				sc += ep * ep;
-				me += et;
-				mc += ep;
-			}
-			row->n_apc = tp.n;
-			if (tp.n) {
-				row->apc_ct_rms = sqrt(se / (double)tp.n);
-				row->apc_cp_rms = sqrt(sc / (double)tp.n);
-				row->apc_ct_mean = me / (double)tp.n;
-				row->apc_cp_mean = mc / (double)tp.n;
-			}
-			p_ct += se;
-			p_cp += sc;
-			n_apc += tp.n;
+			check_apc(m, &atm, &tp, row, &t);
 			validate_prop_table_free(&tp);
 		}
 		validate_prop_table_free(&ts);
 		prop_model_free(m);
 		m = NULL;
 	}
-	out->n_points = n_pts;
-	out->ct_rms = n_pts ? sqrt(s_ct / (double)n_pts) : 0;
-	out->cp_rms = n_pts ? sqrt(s_cp / (double)n_pts) : 0;
-	out->commercial_ct_rms = n_com ? sqrt(c_ct / (double)n_com) : 0;
-	out->commercial_cp_rms = n_com ? sqrt(c_cp / (double)n_com) : 0;
-	out->ct_slope_pct_per_krpm = n_slope ? slope_sum / (double)n_slope : 0;
-	out->ct_slope_abs_pct_per_krpm = n_slope ? slope_abs / (double)n_slope : 0;
-	out->n_advance = n_adv;
-	out->advance_ct_rms = n_adv ? sqrt(a_ct / (double)n_adv) : 0;
-	out->advance_cp_rms = n_adv ? sqrt(a_cp / (double)n_adv) : 0;
-	out->n_apc = n_apc;
-	out->apc_ct_rms = n_apc ? sqrt(p_ct / (double)n_apc) : 0;
-	out->apc_cp_rms = n_apc ? sqrt(p_cp / (double)n_apc) : 0;
-	out->us_per_eval = n_eval ? t_eval / (double)n_eval : 0;
+	summarise(&t, out);
 done:
 	validate_prop_table_free(&ts);
 	validate_prop_table_free(&ta);
