@@ -30,7 +30,7 @@ FUNC_MAX=150
 # Functions allowed over FUNC_MAX for now: the solver and controller loops
 # below the commands (one control law, one integration, one solve each), not
 # yet split. The list may only shrink.
-FUNC_EXCEPT='ctrl_step scenario_run sim_run alloc_solve_ex solve_direct'
+FUNC_EXCEPT='ctrl_step sim_run alloc_solve_ex solve_direct'
 
 check() { # SRC_DIR: prints each violation, returns 1 if any
 	src=$1

@@ -141,6 +141,75 @@ static int record(double t, const double *x, const double *throttle, const struc
 	return 0;
 }
 
+/* The verdict and its detail from the metrics (out->m) of a run that
+ * finished: per kind, what held and by how much. */
+static void scenario_verdict(const struct scenario *s, bool ground_contact, struct scenario_result *out)
+{
+	const struct scenario_metrics *m = &out->m;
+	switch (s->kind) {
+	case SCN_HOVER:
+		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes" : m->position_error_m < 0.05 ? "holds position" : "drifts");
+		snprintf(out->detail, sizeof out->detail, "largest position error %.4f m, rotor speeds within %.3f %% of the trim",
+			 m->position_error_m, 100 * m->rotor_speed_error);
+		break;
+	case SCN_CLIMB:
+		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes" : "climbs");
+		snprintf(out->detail, sizeof out->detail, "steady climb rate %.2f m/s", m->climb_rate_mps);
+		break;
+	case SCN_TILT:
+		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes" : m->altitude_error_m < 0.5 ? "holds altitude" : "loses altitude");
+		snprintf(out->detail, sizeof out->detail, "tilt %.1f deg commanded, %.1f deg reached, altitude within %.3f m",
+			 s->value, m->max_tilt_deg, m->altitude_error_m);
+		break;
+	case SCN_FORWARD:
+		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes"
+			 : fabs(m->final_speed_mps - s->value) < 0.05 * s->value ? "reaches the speed" : "misses the speed");
+		snprintf(out->detail, sizeof out->detail, "speed %.2f m/s for %.2f commanded, tilt up to %.1f deg, altitude within %.3f m",
+			 m->final_speed_mps, s->value, m->max_tilt_deg, m->altitude_error_m);
+		break;
+	case SCN_ROTOR_OUT:
+		if (m->crashed)
+			snprintf(out->verdict, sizeof out->verdict, "crashes");
+		else if (!m->recovered)
+			snprintf(out->verdict, sizeof out->verdict, "does not recover");
+		else if (m->yaw_given_up || fabs(m->final_yaw_rate_dps) > 5.0)
+			snprintf(out->verdict, sizeof out->verdict, "recovers, yaw given up");
+		else
+			snprintf(out->verdict, sizeof out->verdict, "recovers");
+		if (m->crashed)
+			snprintf(out->detail, sizeof out->detail, "rotor %d out at %.1f s: ground contact %.2f s after the failure",
+				 s->rotor, s->t_fail_s, m->time_to_ground_s - s->t_fail_s);
+		else {
+			char back[96];
+			if (!m->recovered)
+				snprintf(back, sizeof back, "still beyond %.0f deg or %.1f m/s in the last second",
+					 RECOVER_TILT_DEG, RECOVER_VZ_MPS);
+			else if (m->time_to_recover_s > 0)
+				snprintf(back, sizeof back, "back within %.0f deg and %.1f m/s after %.2f s", RECOVER_TILT_DEG,
+					 RECOVER_VZ_MPS, m->time_to_recover_s);
+			else
+				snprintf(back, sizeof back, "never beyond %.0f deg or %.1f m/s", RECOVER_TILT_DEG,
+					 RECOVER_VZ_MPS);
+			snprintf(out->detail, sizeof out->detail,
+				 "rotor %d out at %.1f s: altitude loss %.3f m, peak tilt %.1f deg, %s, %sfinal yaw rate %.1f deg/s",
+				 s->rotor, s->t_fail_s, m->altitude_loss_m, m->peak_attitude_error_deg, back,
+				 m->yaw_given_up ? "heading not held (the rotors left cannot control yaw), " : "",
+				 unsigned_zero(m->final_yaw_rate_dps, 0.05));
+		}
+		break;
+	case SCN_FREE_FALL:
+		snprintf(out->verdict, sizeof out->verdict, ground_contact ? "ground contact" : "still falling");
+		snprintf(out->detail, sizeof out->detail, "from %.0f m at rest, rotors stopped: ground after %.3f s",
+			 SCENARIO_ALTITUDE_M, m->time_to_ground_s);
+		break;
+	case SCN_TAKEOFF:
+		snprintf(out->verdict, sizeof out->verdict, m->final_altitude_m > 0.5 ? "takes off" : "stays on the ground");
+		snprintf(out->detail, sizeof out->detail, "climb %.2f m/s commanded, %.2f m/s reached, %.2f m after %.1f s",
+			 s->value, m->climb_rate_mps, m->final_altitude_m, m->duration_s);
+		break;
+	}
+}
+
 enum rs_status scenario_run(const struct design_build *b, const struct scenario *s, FILE *csv,
 			    struct scenario_result *out, struct rs_error *err)
 {
@@ -260,68 +329,6 @@ enum rs_status scenario_run(const struct design_build *b, const struct scenario 
 	} else {
 		m->recovered = !m->crashed;
 	}
-	/* verdicts */
-	switch (s->kind) {
-	case SCN_HOVER:
-		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes" : m->position_error_m < 0.05 ? "holds position" : "drifts");
-		snprintf(out->detail, sizeof out->detail, "largest position error %.4f m, rotor speeds within %.3f %% of the trim",
-			 m->position_error_m, 100 * m->rotor_speed_error);
-		break;
-	case SCN_CLIMB:
-		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes" : "climbs");
-		snprintf(out->detail, sizeof out->detail, "steady climb rate %.2f m/s", m->climb_rate_mps);
-		break;
-	case SCN_TILT:
-		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes" : m->altitude_error_m < 0.5 ? "holds altitude" : "loses altitude");
-		snprintf(out->detail, sizeof out->detail, "tilt %.1f deg commanded, %.1f deg reached, altitude within %.3f m",
-			 s->value, m->max_tilt_deg, m->altitude_error_m);
-		break;
-	case SCN_FORWARD:
-		snprintf(out->verdict, sizeof out->verdict, m->crashed ? "crashes"
-			 : fabs(m->final_speed_mps - s->value) < 0.05 * s->value ? "reaches the speed" : "misses the speed");
-		snprintf(out->detail, sizeof out->detail, "speed %.2f m/s for %.2f commanded, tilt up to %.1f deg, altitude within %.3f m",
-			 m->final_speed_mps, s->value, m->max_tilt_deg, m->altitude_error_m);
-		break;
-	case SCN_ROTOR_OUT:
-		if (m->crashed)
-			snprintf(out->verdict, sizeof out->verdict, "crashes");
-		else if (!m->recovered)
-			snprintf(out->verdict, sizeof out->verdict, "does not recover");
-		else if (m->yaw_given_up || fabs(m->final_yaw_rate_dps) > 5.0)
-			snprintf(out->verdict, sizeof out->verdict, "recovers, yaw given up");
-		else
-			snprintf(out->verdict, sizeof out->verdict, "recovers");
-		if (m->crashed)
-			snprintf(out->detail, sizeof out->detail, "rotor %d out at %.1f s: ground contact %.2f s after the failure",
-				 s->rotor, s->t_fail_s, m->time_to_ground_s - s->t_fail_s);
-		else {
-			char back[96];
-			if (!m->recovered)
-				snprintf(back, sizeof back, "still beyond %.0f deg or %.1f m/s in the last second",
-					 RECOVER_TILT_DEG, RECOVER_VZ_MPS);
-			else if (m->time_to_recover_s > 0)
-				snprintf(back, sizeof back, "back within %.0f deg and %.1f m/s after %.2f s", RECOVER_TILT_DEG,
-					 RECOVER_VZ_MPS, m->time_to_recover_s);
-			else
-				snprintf(back, sizeof back, "never beyond %.0f deg or %.1f m/s", RECOVER_TILT_DEG,
-					 RECOVER_VZ_MPS);
-			snprintf(out->detail, sizeof out->detail,
-				 "rotor %d out at %.1f s: altitude loss %.3f m, peak tilt %.1f deg, %s, %sfinal yaw rate %.1f deg/s",
-				 s->rotor, s->t_fail_s, m->altitude_loss_m, m->peak_attitude_error_deg, back,
-				 m->yaw_given_up ? "heading not held (the rotors left cannot control yaw), " : "",
-				 unsigned_zero(m->final_yaw_rate_dps, 0.05));
-		}
-		break;
-	case SCN_FREE_FALL:
-		snprintf(out->verdict, sizeof out->verdict, res.ground_contact ? "ground contact" : "still falling");
-		snprintf(out->detail, sizeof out->detail, "from %.0f m at rest, rotors stopped: ground after %.3f s",
-			 SCENARIO_ALTITUDE_M, m->time_to_ground_s);
-		break;
-	case SCN_TAKEOFF:
-		snprintf(out->verdict, sizeof out->verdict, m->final_altitude_m > 0.5 ? "takes off" : "stays on the ground");
-		snprintf(out->detail, sizeof out->detail, "climb %.2f m/s commanded, %.2f m/s reached, %.2f m after %.1f s",
-			 s->value, m->climb_rate_mps, m->final_altitude_m, m->duration_s);
-		break;
-	}
+	scenario_verdict(s, res.ground_contact, out);
 	return RS_OK;
 }
