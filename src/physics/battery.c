@@ -68,20 +68,25 @@ enum rs_status battery_pack(const struct battery *b, int ns, int np, double usab
 	return RS_OK;
 }
 
-/* 1 / I_bus at state of charge s; false when the load fails or draws <= 0. */
-static bool inv_current(const struct pack *p, battery_load_fn load, void *ctx, double s,
-			double *inv)
+/* 1 / I_bus at open-circuit voltage v; false when the load fails or draws <= 0. */
+static bool inv_current_v(battery_load_fn load, void *ctx, double v, double *inv)
 {
 	double i_bus = 0;
-	if (load(battery_pack_ocv(p, s), ctx, &i_bus) != RS_OK || !(i_bus > 0) ||
-	    !isfinite(i_bus))
+	if (load(v, ctx, &i_bus) != RS_OK || !(i_bus > 0) || !isfinite(i_bus))
 		return false;
 	*inv = 1.0 / i_bus;
 	return true;
 }
 
-enum rs_status battery_flight_time(const struct pack *p, battery_load_fn load, void *ctx,
-				   double *time_s, double *mean_current_a)
+/* The same at state of charge s. */
+static bool inv_current(const struct pack *p, battery_load_fn load, void *ctx, double s,
+			double *inv)
+{
+	return inv_current_v(load, ctx, battery_pack_ocv(p, s), inv);
+}
+
+enum rs_status battery_flight_time_stepwise(const struct pack *p, battery_load_fn load, void *ctx, int per_step,
+					    double *time_s, double *mean_current_a)
 {
 	const double q_As = 3600.0 * p->capacity_Ah; /* charge, A s */
 	const double s_end = 1.0 - p->usable_fraction;
@@ -97,7 +102,7 @@ enum rs_status battery_flight_time(const struct pack *p, battery_load_fn load, v
 		double s_lo = (j - 1) * step;
 		if (s_lo < s_end)
 			s_lo = s_end;
-		const int n = 2 * BATTERY_SIMPSON_PER_STEP; /* even: Simpson */
+		const int n = 2 * per_step; /* even: Simpson */
 		double h = (s_hi - s_lo) / n, sum = f_hi, f = 0;
 		for (int k = 1; k <= n; k++) {
 			if (!inv_current(p, load, ctx, k == n ? s_lo : s_hi - k * h, &f)) {
@@ -115,6 +120,110 @@ enum rs_status battery_flight_time(const struct pack *p, battery_load_fn load, v
 	*time_s = t;
 	*mean_current_a = t > 0 ? q_As * (1.0 - s_hi) / t : 0;
 	return st;
+}
+
+/* ---- the flight time by Chebyshev quadrature in the voltage --------------
+ *
+ * The load depends on the state of charge only through the open-circuit
+ * voltage, and the OCV is linear in s on each 5 % step of the table, so
+ *   t = q sum_j (ds_j / dv_j) int_{v_j}^{v_j+1} dv / I(v),
+ * where 1/I(v) is smooth over the whole voltage range (the OCV table's
+ * kinks are in ds/dv, not in it). 1/I is interpolated at Chebyshev-Lobatto
+ * points of [v(s_end), v(1)] and the interpolant integrated exactly on each
+ * step. The size of the last two Chebyshev coefficients estimates the error;
+ * above BATTERY_CHEB_TOL the points are doubled (nested: the earlier ones are
+ * kept), and past BATTERY_CHEB_MAX the stepwise Simpson rule takes over, as it
+ * does when the load fails at any point (the load can only fail towards the
+ * low voltages, where the throttle needed rises: the lowest point is a
+ * Lobatto end, so a run whose points all pass passes in between). */
+
+/* Chebyshev coefficients a_0..a_m of the interpolant through g at the
+ * Lobatto points x_k = cos(pi k / m), k = 0..m (a_0 and a_m halved). */
+static void cheb_coeffs(const double *g, int m, double *a)
+{
+	for (int j = 0; j <= m; j++) {
+		double sum = 0;
+		for (int k = 0; k <= m; k++) {
+			double w = (k == 0 || k == m) ? 0.5 : 1.0;
+			sum += w * g[k] * cos(M_PI * (double)(j * k) / m);
+		}
+		a[j] = 2.0 * sum / m;
+	}
+	a[0] *= 0.5;
+	a[m] *= 0.5;
+}
+
+/* The antiderivative of sum a_j T_j at x in [-1, 1] (A_j from the
+ * recurrence int T_n = T_n+1 / 2(n+1) - T_n-1 / 2(n-1)). */
+static double cheb_primitive(const double *a, int m, double x)
+{
+	double F = 0, t_prev = 1, t = x; /* T_0, T_1 */
+	for (int j = 1; j <= m + 1; j++) {
+		double am1 = a[j - 1], ap1 = j + 1 <= m ? a[j + 1] : 0.0;
+		double A = j == 1 ? am1 - 0.5 * ap1 : (am1 - ap1) / (2.0 * j);
+		F += A * t;
+		double t_next = 2 * x * t - t_prev;
+		t_prev = t;
+		t = t_next;
+	}
+	return F;
+}
+
+/* q int ds / I over [s_end, 1] from the interpolant on [va, vb]. */
+static double cheb_time(const struct pack *p, const double *a, int m, double va, double vb, double s_end)
+{
+	const double q_As = 3600.0 * p->capacity_Ah;
+	double t = 0, half = 0.5 * (vb - va), mid = 0.5 * (va + vb);
+	double s_hi = 1.0, v_hi = vb, F_hi = cheb_primitive(a, m, 1.0);
+	for (int j = OCV_STEPS; j > 0 && s_hi > s_end; j--) {
+		double s_lo = fmax((j - 1) * (1.0 / OCV_STEPS), s_end);
+		double v_lo = s_lo == s_end ? va : battery_pack_ocv(p, s_lo);
+		double F_lo = cheb_primitive(a, m, fmax(-1.0, (v_lo - mid) / half));
+		if (v_hi > v_lo)
+			t += q_As * (s_hi - s_lo) / (v_hi - v_lo) * half * (F_hi - F_lo);
+		s_hi = s_lo;
+		v_hi = v_lo;
+		F_hi = F_lo;
+	}
+	return t;
+}
+
+enum rs_status battery_flight_time(const struct pack *p, battery_load_fn load, void *ctx,
+				   double *time_s, double *mean_current_a)
+{
+	const double s_end = 1.0 - p->usable_fraction;
+	double va = battery_pack_ocv(p, s_end), vb = battery_pack_ocv(p, 1.0);
+	double g[BATTERY_CHEB_MAX + 1], gn[BATTERY_CHEB_MAX + 1], a[BATTERY_CHEB_MAX + 1];
+	int m = BATTERY_CHEB_START;
+	if (!(vb > va))
+		goto stepwise;
+	for (int k = 0; k <= m; k++)
+		if (!inv_current_v(load, ctx, 0.5 * (va + vb) + 0.5 * (vb - va) * cos(M_PI * k / m), &g[k]))
+			goto stepwise;
+	for (;;) {
+		cheb_coeffs(g, m, a);
+		double est = (fabs(a[m]) + fabs(a[m - 1])) / fabs(a[0]);
+		if (est <= BATTERY_CHEB_TOL)
+			break;
+		if (2 * m > BATTERY_CHEB_MAX)
+			goto stepwise;
+		for (int k = 0; k <= 2 * m; k++) /* even points: the ones we have */
+			if (k % 2 == 0)
+				gn[k] = g[k / 2];
+			else if (!inv_current_v(load, ctx, 0.5 * (va + vb) + 0.5 * (vb - va) * cos(M_PI * k / (2 * m)),
+					      &gn[k]))
+				goto stepwise;
+		m *= 2;
+		memcpy(g, gn, (size_t)(m + 1) * sizeof g[0]);
+	}
+	double t = cheb_time(p, a, m, va, vb, s_end);
+	if (!(t > 0) || !isfinite(t))
+		goto stepwise;
+	*time_s = t;
+	*mean_current_a = 3600.0 * p->capacity_Ah * (1.0 - s_end) / t;
+	return RS_OK;
+stepwise:
+	return battery_flight_time_stepwise(p, load, ctx, BATTERY_SIMPSON_PER_STEP, time_s, mean_current_a);
 }
 
 struct battery *battery_load(const char *path, size_t *n, struct rs_error *err)

@@ -70,14 +70,29 @@ typedef enum rs_status (*battery_load_fn)(double v_oc, void *ctx, double *i_bus_
 /* Integrate the discharge from full to the usable fraction under the load:
  * dSOC/dt = -I_bus / capacity. Returns the time in seconds, and the mean
  * bus current; ends early (RS_ESOLVE, with the time reached) if the load
- * fails before the usable charge is used. */
+ * fails before the usable charge is used.
+ *
+ * The method: since the load depends on SOC only through the open-circuit
+ * voltage, t = 3600 C int ds / I_bus(s) over [1 - usable, 1] (the same
+ * integral as dSOC/dt = -I/C, taken in SOC), with 1/I_bus interpolated in
+ * the voltage at BATTERY_CHEB_START + 1 Chebyshev points (doubled while the
+ * estimated relative error is above BATTERY_CHEB_TOL, up to BATTERY_CHEB_MAX)
+ * and integrated exactly over each linear step of the OCV table. When the
+ * load fails at a point, or the estimate stays too large, the stepwise rule
+ * below gives the figure. tests/test_property.c holds it to 1e-3 of a
+ * fine-step time integration. */
+#define BATTERY_CHEB_START 6
+#define BATTERY_CHEB_MAX 24
+#define BATTERY_CHEB_TOL 1e-6
 enum rs_status battery_flight_time(const struct pack *p, battery_load_fn load, void *ctx,
 				   double *time_s, double *mean_current_a);
-/* The method: since the load depends on SOC only, t = 3600 C int ds / I_bus(s)
- * over [1 - usable, 1] (the same integral as dSOC/dt = -I/C, taken in SOC),
- * by composite Simpson with BATTERY_SIMPSON_PER_STEP intervals on each
- * 5 % step of the OCV table (its kinks fall on interval ends). */
+
+/* The stepwise rule: composite Simpson in SOC with per_step intervals on
+ * each 5 % step of the OCV table (its kinks fall on interval ends), ending
+ * where the load fails (RS_ESOLVE, the time reached). */
 #define BATTERY_SIMPSON_PER_STEP 4
+enum rs_status battery_flight_time_stepwise(const struct pack *p, battery_load_fn load, void *ctx, int per_step,
+					    double *time_s, double *mean_current_a);
 
 struct battery *battery_load(const char *path, size_t *n, struct rs_error *err);
 const struct battery *battery_find(const struct battery *b, size_t n, const char *id);

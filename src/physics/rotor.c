@@ -57,13 +57,12 @@ static double thrust_error(double omega, void *vctx)
 	return pp.thrust_N - c->target;
 }
 
-/* Fill an operating point from a speed and the throttle on v_bus. */
-static void fill_op(const struct rotor *r, const struct atmosphere *atm, double v_bus,
-		    double throttle, double omega, double v_axial, struct rotor_op *out)
+/* Fill an operating point from the prop point pp at speed omega and the
+ * throttle on v_bus. */
+static void fill_op_pp(const struct rotor *r, const struct atmosphere *atm, double v_bus, double throttle,
+		       double omega, double v_axial, const struct prop_point *pp, struct rotor_op *out)
 {
-	struct prop_point pp;
-	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN);
-	prop_eval(r->model, atm, rpm, v_axial, &pp);
+	(void)atm;
 	double i = drive_current(r->motor, &r->esc, v_bus, throttle, omega);
 	struct motor_op mo = {.current_a = i, .volts = esc_motor_voltage(&r->esc, throttle, v_bus, i)};
 	mo.electric_power_w = mo.volts * i;
@@ -72,20 +71,30 @@ static void fill_op(const struct rotor *r, const struct atmosphere *atm, double 
 	out->rpm = omega * RPM_PER_RAD_S;
 	out->omega_rad_per_s = omega;
 	out->speed_mps = v_axial;
-	out->thrust_N = pp.thrust_N;
-	out->torque_Nm = pp.torque_Nm;
-	out->shaft_power_w = pp.power_W;
+	out->thrust_N = pp->thrust_N;
+	out->torque_Nm = pp->torque_Nm;
+	out->shaft_power_w = pp->power_W;
 	out->motor_current_a = mo.current_a;
 	out->motor_voltage_v = mo.volts;
 	out->motor_input_w = mo.electric_power_w;
 	out->bus_current_a = esc_bus_current(&r->esc, throttle, v_bus, mo.current_a);
 	out->bus_power_w = out->bus_current_a * v_bus;
-	out->motor_efficiency = mo.electric_power_w > 0 ? pp.power_W / mo.electric_power_w : 0;
+	out->motor_efficiency = mo.electric_power_w > 0 ? pp->power_W / mo.electric_power_w : 0;
 	out->esc_efficiency = out->bus_power_w > 0 ? mo.electric_power_w / out->bus_power_w : 0;
-	out->tip_mach = pp.tip_mach;
-	out->stall_fraction = pp.stall_fraction;
-	out->ct = pp.ct;
-	out->cp = pp.cp;
+	out->tip_mach = pp->tip_mach;
+	out->stall_fraction = pp->stall_fraction;
+	out->ct = pp->ct;
+	out->cp = pp->cp;
+}
+
+/* The same, evaluating the prop at omega. */
+static void fill_op(const struct rotor *r, const struct atmosphere *atm, double v_bus,
+		    double throttle, double omega, double v_axial, struct rotor_op *out)
+{
+	struct prop_point pp;
+	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN);
+	prop_eval(r->model, atm, rpm, v_axial, &pp);
+	fill_op_pp(r, atm, v_bus, throttle, omega, v_axial, &pp, out);
 }
 
 enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere *atm,
@@ -237,20 +246,22 @@ struct bus_ctx {
 	int n;
 	const struct atmosphere *atm;
 	double avionics_w, v_axial;
-	double omega, thrust_N; /* thrust case: the speed is fixed by the thrust */
-	double throttle;        /* throttle case */
+	const struct rotor_hold *hold; /* thrust case: the speed is fixed by the thrust */
+	double throttle;               /* throttle case */
 };
 
 static enum rs_status thrust_load(double v, void *vctx, struct rotor_op *op, double *current,
 				  struct rs_error *err)
 {
 	const struct bus_ctx *c = vctx;
-	double t = throttle_for_speed(c->r, c->atm, v, c->omega, c->v_axial);
-	if (t > 1.0 + THROTTLE_TOL)
+	const struct rotor_hold *h = c->hold;
+	struct drive_op d;
+	drive_at_torque(c->r->motor, &c->r->esc, v, h->omega, h->pp.torque_Nm, &d);
+	if (d.throttle > 1.0 + THROTTLE_TOL)
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
 				    "%.3g N per rotor needs more than full throttle on the sagging bus (%.2f V)",
-				    c->thrust_N, v);
-	fill_op(c->r, c->atm, v, fmin(t, 1.0), c->omega, c->v_axial, op);
+				    h->thrust_N, v);
+	fill_op_pp(c->r, c->atm, v, fmin(d.throttle, 1.0), h->omega, h->v_axial, &h->pp, op);
 	*current = c->n * op->bus_current_a + c->avionics_w / v;
 	return RS_OK;
 }
@@ -264,6 +275,30 @@ static enum rs_status throttle_load(double v, void *vctx, struct rotor_op *op, d
 	return st;
 }
 
+enum rs_status rotor_hold_for_thrust(const struct rotor *r, const struct atmosphere *atm, double thrust_N,
+				     double v_axial, double omega_max, struct rotor_hold *h, struct rs_error *err)
+{
+	enum rs_status st = speed_for_thrust(r, atm, thrust_N, v_axial, omega_max, &h->omega, err);
+	if (st != RS_OK)
+		return st;
+	h->thrust_N = thrust_N;
+	h->v_axial = v_axial;
+	return prop_eval(r->model, atm, fmax(h->omega * RPM_PER_RAD_S, ROTOR_RPM_MIN), v_axial, &h->pp);
+}
+
+enum rs_status rotor_bus_held(const struct rotor *r, const struct rotor_hold *h, int n_rotors,
+			      const struct atmosphere *atm, const struct pack *pack, double v_oc,
+			      double avionics_w, struct rotor_op *op, struct bus_op *bus, struct rs_error *err)
+{
+	double omega_max = r->motor->kv_rad_per_s_per_V * v_oc;
+	if (h->omega > omega_max) /* what speed_for_thrust would find below omega_max */
+		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
+				    "%.3g N per rotor needs %.0f rpm, above the motor's no-load speed (%.0f rpm)",
+				    h->thrust_N, h->omega * RPM_PER_RAD_S, omega_max * RPM_PER_RAD_S);
+	struct bus_ctx c = {r, n_rotors, atm, avionics_w, h->v_axial, h, 0};
+	return bus_solve(pack, v_oc, thrust_load, &c, op, bus, err);
+}
+
 enum rs_status rotor_bus_for_thrust(const struct rotor *r, int n_rotors,
 				    const struct atmosphere *atm, const struct pack *pack,
 				    double v_oc, double avionics_w, double thrust_N,
@@ -271,12 +306,150 @@ enum rs_status rotor_bus_for_thrust(const struct rotor *r, int n_rotors,
 				    struct rs_error *err)
 {
 	/* the speed follows from the thrust alone; the bus sets the throttle */
-	struct bus_ctx c = {r, n_rotors, atm, avionics_w, v_axial, 0, thrust_N, 0};
-	enum rs_status st = speed_for_thrust(r, atm, thrust_N, v_axial,
-					     r->motor->kv_rad_per_s_per_V * v_oc, &c.omega, err);
+	struct rotor_hold h;
+	enum rs_status st = rotor_hold_for_thrust(r, atm, thrust_N, v_axial, r->motor->kv_rad_per_s_per_V * v_oc,
+						  &h, err);
 	if (st != RS_OK)
 		return st;
-	return bus_solve(pack, v_oc, thrust_load, &c, op, bus, err);
+	return rotor_bus_held(r, &h, n_rotors, atm, pack, v_oc, avionics_w, op, bus, err);
+}
+
+/* ---- N rotors at a throttle on the sagging bus, solved jointly ----------
+ *
+ * The fixed point above re-solves the speed on every bus iterate. Here the
+ * speed is the one unknown: at a speed omega the bus voltage follows from
+ *   h(V) = V - V_oc + R_pack (N I_bus(V, t, omega) + P_av / V) = 0
+ * (arithmetic only: the drive, no propeller), and Brent's method finds the
+ * speed where the motor's torque on that bus equals the propeller's. The
+ * solution is the fixed point's; the fixed point itself is kept for what it
+ * decides differently: it fails to converge (and reports a collapsed bus)
+ * when the sag feeds back with a gain |dV_next/dV| >= 1, i.e. when the pack
+ * works past its maximum-power point. The gain is computed at the solution;
+ * near 1, at a deep sag, or at a standstill, the fixed point decides. */
+#define JOINT_GAIN_LO 0.8
+#define JOINT_GAIN_HI 1.2
+#define JOINT_MIN_SAG 0.55
+
+struct joint_ctx {
+	const struct rotor *r;
+	int n;
+	const struct atmosphere *atm;
+	const struct pack *pack;
+	double v_oc, avionics_w, throttle, v_axial;
+	double v;              /* the bus voltage at the last speed */
+	bool collapsed;        /* no bus voltage above 5 % of v_oc there */
+};
+
+/* One drive's supply current and its slope in V at (V, t, omega). */
+static double drive_bus_current(const struct rotor *r, double v, double t, double omega, double *dI_dV)
+{
+	const struct esc *e = &r->esc;
+	double d = esc_duty(e, t), g = e->pwm_g_s * (d * (1 - d)) * (d * (1 - d));
+	double i = drive_current(r->motor, e, v, t, omega);
+	double di = i != 0 ? d / (motor_r_ohm(r->motor) + e->r_ohm) : 0.0;
+	*dI_dV = d * di + g;
+	return d * i + g * v;
+}
+
+/* The bus voltage at speed omega: Newton on h from the unloaded end (h is
+ * increasing while the avionics term is small; bisection keeps it safe). */
+static bool joint_bus(struct joint_ctx *c, double omega, double *v_out)
+{
+	double lo = 0.05 * c->v_oc, hi = c->v_oc, v = c->v > lo && c->v < hi ? c->v : c->v_oc;
+	double Rp = c->pack->r_ohm, P = c->avionics_w;
+	for (int it = 0; it < 60; it++) {
+		double di, ib = drive_bus_current(c->r, v, c->throttle, omega, &di);
+		double h = v - c->v_oc + Rp * (c->n * ib + P / v), dh = 1 + Rp * (c->n * di - P / (v * v));
+		if (h > 0)
+			hi = v;
+		else
+			lo = v;
+		double vn = dh > 0 ? v - h / dh : 0.5 * (lo + hi);
+		if (!(vn > lo && vn < hi))
+			vn = 0.5 * (lo + hi);
+		if (fabs(vn - v) <= 1e-14 * c->v_oc) {
+			*v_out = vn;
+			return true;
+		}
+		if (hi - lo <= 1e-14 * c->v_oc) {
+			*v_out = 0.5 * (lo + hi);
+			return hi < c->v_oc || h > 0; /* a root, not the clamp at 5 % */
+		}
+		v = vn;
+	}
+	*v_out = v;
+	return true;
+}
+
+/* Motor torque on the bus at omega minus the propeller's (falls with omega). */
+static double joint_balance(double omega, void *vctx)
+{
+	struct joint_ctx *c = vctx;
+	double v;
+	c->collapsed = !joint_bus(c, omega, &v) || !(v > 0.05 * c->v_oc);
+	if (c->collapsed)
+		v = 0.05 * c->v_oc;
+	c->v = v;
+	struct speed_ctx sc = {c->r, c->atm, v, c->throttle, c->v_axial, 0, RS_OK};
+	struct prop_point pp;
+	return motor_torque(c->r, v, c->throttle, omega) - prop_torque(&sc, omega, &pp);
+}
+
+/* |dV_next/dV| of the fixed point at the solution (omega, V): the supply
+ * current's slope along the torque balance, times the pack resistance. */
+static double joint_gain(struct joint_ctx *c, double omega, double v)
+{
+	const struct rotor *r = c->r;
+	const struct motor *m = r->motor;
+	double kv = m->kv_rad_per_s_per_V, R = motor_r_ohm(m) + r->esc.r_ohm, d = esc_duty(&r->esc, c->throttle);
+	double h = 1e-6 * omega;
+	struct speed_ctx sc = {r, c->atm, v, c->throttle, c->v_axial, 0, RS_OK};
+	struct prop_point pp;
+	double dq = (prop_torque(&sc, omega + h, &pp) - prop_torque(&sc, omega - h, &pp)) / (2 * h);
+	double di0 = (motor_i0(m, omega + h) - motor_i0(m, omega - h)) / (2 * h);
+	double fV = d / (R * kv), fw = (-1.0 / (R * kv) - di0) / kv - dq;
+	double dw_dV = -fV / fw;
+	double di, dummy;
+	drive_bus_current(r, v, c->throttle, omega, &di);
+	double dIb_dw = (drive_bus_current(r, v, c->throttle, omega + h, &dummy) -
+			 drive_bus_current(r, v, c->throttle, omega - h, &dummy)) / (2 * h);
+	double dI = c->n * (di + dIb_dw * dw_dV) - c->avionics_w / (v * v);
+	return fabs(c->pack->r_ohm * dI);
+}
+
+/* The joint solve; false when the fixed point must decide (see above). */
+static bool joint_solve(const struct rotor *r, int n, const struct atmosphere *atm, const struct pack *pack,
+			double v_oc, double avionics_w, double throttle, double v_axial, struct rotor_op *op,
+			struct bus_op *bus, bool *collapse)
+{
+	struct joint_ctx c = {r, n, atm, pack, v_oc, avionics_w, throttle, v_axial, v_oc, false};
+	*collapse = false;
+	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S, hi = r->motor->kv_rad_per_s_per_V * throttle * v_oc;
+	if (!(hi > lo) || !(throttle > 0))
+		return false;
+	double flo = joint_balance(lo, &c);
+	if (!(flo > 0))
+		return false; /* a standstill */
+	double fhi = joint_balance(hi, &c);
+	if (!(fhi < 0))
+		return false;
+	double omega;
+	if (root_brent(joint_balance, &c, lo, hi, flo, fhi, 1e-9, 1e-12, 200, &omega) != RS_OK)
+		return false;
+	joint_balance(omega, &c);
+	double v = c.v;
+	if (c.collapsed || v < JOINT_MIN_SAG * v_oc || drive_current(r->motor, &r->esc, v, throttle, omega) <= 0)
+		return false;
+	double gain = joint_gain(&c, omega, v);
+	if (!isfinite(gain) || (gain > JOINT_GAIN_LO && gain < JOINT_GAIN_HI))
+		return false;
+	if (gain >= JOINT_GAIN_HI) {
+		*collapse = true;
+		return true;
+	}
+	fill_op(r, atm, v, throttle, omega, v_axial, op);
+	fill_bus(pack, v_oc, v, n * op->bus_current_a + avionics_w / v, bus);
+	return true;
 }
 
 enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
@@ -285,6 +458,19 @@ enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 				     double v_axial, struct rotor_op *op, struct bus_op *bus,
 				     struct rs_error *err)
 {
-	struct bus_ctx c = {r, n_rotors, atm, avionics_w, v_axial, 0, 0, throttle};
+	bool collapse;
+	if (throttle >= 0 && throttle <= 1 && v_oc > 0 &&
+	    joint_solve(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, op, bus, &collapse)) {
+		if (!collapse)
+			return RS_OK;
+		/* the fixed point's message: its first iterate's current */
+		struct rotor_op full;
+		double i = 0;
+		if (rotor_at_throttle(r, atm, v_oc, throttle, v_axial, &full, NULL) == RS_OK)
+			i = n_rotors * full.bus_current_a + avionics_w / v_oc;
+		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
+				    "the pack cannot deliver %.1f A: the bus collapses", i);
+	}
+	struct bus_ctx c = {r, n_rotors, atm, avionics_w, v_axial, NULL, throttle};
 	return bus_solve(pack, v_oc, throttle_load, &c, op, bus, err);
 }

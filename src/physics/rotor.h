@@ -80,6 +80,23 @@ enum rs_status rotor_bus_for_thrust(const struct rotor *r, int n_rotors,
 				    double v_axial, struct rotor_op *op, struct bus_op *bus,
 				    struct rs_error *err);
 
+/* A rotor held at the speed that gives thrust_N (at most omega_max): the
+ * propeller solved once, for many bus states (a flight-time integration). */
+struct rotor_hold {
+	double thrust_N, v_axial;
+	double omega;              /* rad/s */
+	struct prop_point pp;      /* the propeller there */
+};
+enum rs_status rotor_hold_for_thrust(const struct rotor *r, const struct atmosphere *atm, double thrust_N,
+				     double v_axial, double omega_max, struct rotor_hold *h,
+				     struct rs_error *err);
+
+/* rotor_bus_for_thrust on a held speed: the same result (RS_ERANGE when
+ * the held speed is above the motor's no-load speed on v_oc). */
+enum rs_status rotor_bus_held(const struct rotor *r, const struct rotor_hold *h, int n_rotors,
+			      const struct atmosphere *atm, const struct pack *pack, double v_oc,
+			      double avionics_w, struct rotor_op *op, struct bus_op *bus, struct rs_error *err);
+
 /* N identical rotors at throttle t on the sagging pack. */
 enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 				     const struct atmosphere *atm, const struct pack *pack,

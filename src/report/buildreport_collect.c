@@ -88,7 +88,7 @@ static enum rs_status collect_payload(struct planet_part *pp, const struct desig
 					 &bus, NULL) != RS_OK)
 			continue;
 		pp->hover_w[i] = bus.power_w;
-		struct point_load lc = {&rotor, n, &b->atm, &b->pack, d->avionics_w, t_hover, false};
+		struct point_load lc = {.rotor = &rotor, .n = n, .atm = &b->atm, .pack = &b->pack, .avionics_w = d->avionics_w, .thrust_N = t_hover};
 		/* as point does: a hover that cannot be held to the end of the
 		 * usable charge counts the time it was held */
 		t = NAN;

@@ -329,7 +329,7 @@ void eval_stage2(const struct eval_candidate *c, const struct eval_limits *lim, 
 		       100 * lim->max_hover_throttle);
 		return;
 	}
-	struct point_load lc = {&b.rotor, n, &b.atm, &b.pack, DESIGN_AVIONICS_W, t_hover, false};
+	struct point_load lc = {.rotor = &b.rotor, .n = n, .atm = &b.atm, .pack = &b.pack, .avionics_w = DESIGN_AVIONICS_W, .thrust_N = t_hover};
 	double mean_i, t;
 	if (battery_flight_time(&b.pack, point_flight_load, &lc, &t, &mean_i) != RS_OK) {
 		reject(r, EVAL_NO_HOVER, "the hover cannot be held to the end of the usable charge (%.1f min)", t / 60);

@@ -24,16 +24,31 @@ static void warn(struct point_result *r, const char *fmt, ...)
 /* Mixed flight duty cycle: (share of time, thrust factor). */
 static const double mixed_cycle[3][2] = {{0.6, 1.0}, {0.3, 1.4}, {0.1, 0.6}};
 
+/* The speed of thrust level k, solved once: at most the no-load speed on a
+ * full pack (rotor_bus_held rejects the bus states where it is above). */
+static enum rs_status held_speed(struct point_load *c, int k, double factor)
+{
+	if (!c->held[k]) {
+		double omega_max = c->rotor->motor->kv_rad_per_s_per_V * battery_pack_ocv(c->pack, 1.0);
+		c->hold_status[k] = rotor_hold_for_thrust(c->rotor, c->atm, factor * c->thrust_N, 0, omega_max,
+							  &c->hold[k], NULL);
+		c->held[k] = true;
+	}
+	return c->hold_status[k];
+}
+
 enum rs_status point_flight_load(double v_oc, void *vctx, double *i_bus)
 {
-	const struct point_load *c = vctx;
+	struct point_load *c = vctx;
 	struct rotor_op op;
 	struct bus_op bus;
 	double sum = 0;
 	for (int k = 0; k < (c->mixed ? 3 : 1); k++) {
 		double factor = c->mixed ? mixed_cycle[k][1] : 1.0, share = c->mixed ? mixed_cycle[k][0] : 1.0;
-		enum rs_status st = rotor_bus_for_thrust(c->rotor, c->n, c->atm, c->pack, v_oc, c->avionics_w,
-							 factor * c->thrust_N, 0, &op, &bus, NULL);
+		enum rs_status st = held_speed(c, k, factor);
+		if (st == RS_OK)
+			st = rotor_bus_held(c->rotor, &c->hold[k], c->n, c->atm, c->pack, v_oc, c->avionics_w, &op, &bus,
+					    NULL);
 		if (st != RS_OK)
 			return st;
 		sum += share * bus.current_a;
@@ -146,7 +161,7 @@ enum rs_status point_analyse_build(const struct design_build *b, struct point_re
 		 * not the mass lifted per watt (the weight is m g, not m g0) */
 		r->hover_g_per_w = n * t_hover / (STANDARD_GRAVITY * 1e-3) / r->hover_bus.power_w;
 
-		struct point_load lc = {rotor, n, &r->atm, &r->pack, d->avionics_w, t_hover, false};
+		struct point_load lc = {.rotor = rotor, .n = n, .atm = &r->atm, .pack = &r->pack, .avionics_w = d->avionics_w, .thrust_N = t_hover};
 		double mean_i;
 		if (battery_flight_time(&r->pack, point_flight_load, &lc, &r->flight_time_hover_s, &mean_i) != RS_OK)
 			warn(r, "the hover cannot be held to the end of the usable charge (%.1f min reached)",

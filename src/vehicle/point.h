@@ -84,6 +84,11 @@ struct point_load {
 	double avionics_w;
 	double thrust_N;    /* per rotor in hover */
 	bool mixed;
+	/* The rotor speed of each thrust level of the cycle, found on the
+	 * first call that needs it (zero-initialise: {..., mixed} does). */
+	bool held[3];
+	enum rs_status hold_status[3];
+	struct rotor_hold hold[3];
 };
 enum rs_status point_flight_load(double v_oc, void *ctx, double *i_bus_a);
 
