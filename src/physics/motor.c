@@ -40,7 +40,8 @@ double motor_i0_rule(const struct motor *m, double omega_rad_per_s, double expon
 		return m->i0_a;
 	if (!(omega_rad_per_s > 0))
 		return 0;
-	return m->i0_a * pow(omega_rad_per_s / motor_i0_ref_omega(m), exponent);
+	double x = omega_rad_per_s / motor_i0_ref_omega(m);
+	return m->i0_a * (exponent == 0.5 ? sqrt(x) : pow(x, exponent));
 }
 
 double motor_i0(const struct motor *m, double omega_rad_per_s)

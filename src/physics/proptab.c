@@ -211,7 +211,7 @@ static enum rs_status table_eval(const struct prop_model *m, const struct atmosp
 	out->power_W = out->torque_Nm * omega;
 	out->efficiency = (v > 0 && out->cp > 0) ? out->J * out->ct / out->cp : 0.0;
 	out->figure_of_merit = (v == 0 && out->ct > 0 && out->cp > 0)
-		? pow(out->ct, 1.5) / (sqrt(M_PI / 2.0) * out->cp) : 0.0;
+		? out->ct * sqrt(out->ct) / (sqrt(M_PI / 2.0) * out->cp) : 0.0;
 	double vt = omega * m->R;
 	out->tip_mach = sqrt(vt * vt + v * v) / atm->a_mps;
 	const struct proptab *t = m->tab;

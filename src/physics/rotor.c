@@ -316,20 +316,19 @@ enum rs_status rotor_bus_for_thrust(const struct rotor *r, int n_rotors,
 
 /* ---- N rotors at a throttle on the sagging bus, solved jointly ----------
  *
- * The fixed point above re-solves the speed on every bus iterate. Here the
- * speed is the one unknown: at a speed omega the bus voltage follows from
+ * The speed is the one unknown: at a speed omega the bus voltage follows
+ * from
  *   h(V) = V - V_oc + R_pack (N I_bus(V, t, omega) + P_av / V) = 0
  * (arithmetic only: the drive, no propeller), and Brent's method finds the
- * speed where the motor's torque on that bus equals the propeller's. The
- * solution is the fixed point's; the fixed point itself is kept for what it
- * decides differently: it fails to converge (and reports a collapsed bus)
- * when the sag feeds back with a gain |dV_next/dV| >= 1, i.e. when the pack
- * works past its maximum-power point. The gain is computed at the solution;
- * near 1, at a deep sag, or at a standstill, the fixed point decides. */
-#define JOINT_GAIN_LO 0.8
-#define JOINT_GAIN_HI 1.2
-#define JOINT_MIN_SAG 0.55
-
+ * speed where the motor's torque on that bus equals the propeller's.
+ *
+ * The bus collapses when there is no such state above 5 % of V_oc, or when
+ * the pack works past its maximum-power point: the sag feeds back with a
+ * gain R_pack |dI/dV| >= 1 along the torque balance (for a resistive load,
+ * the load resistance below the pack's, the bus below half of V_oc). The
+ * earlier fixed point V <- V_oc - R I(V) failed to converge at the same gain,
+ * and re-solved the speed on every iterate; it remains for a rotor that
+ * stands still at full sag (the motor cannot overcome its losses there). */
 struct joint_ctx {
 	const struct rotor *r;
 	int n;
@@ -351,34 +350,35 @@ static double drive_bus_current(const struct rotor *r, double v, double t, doubl
 	return d * i + g * v;
 }
 
-/* The bus voltage at speed omega: Newton on h from the unloaded end (h is
- * increasing while the avionics term is small; bisection keeps it safe). */
+/* The bus voltage at speed omega. On each branch of drive_current (the
+ * diode branch, the regenerating branch, the band where neither conducts)
+ * the supply current is linear in V, so h(V) V = a V^2 - b V + c is a
+ * quadratic; its upper root is the state (the lower one is past the
+ * maximum-power point). False when no branch has a root above 5 % of V_oc. */
 static bool joint_bus(struct joint_ctx *c, double omega, double *v_out)
 {
-	double lo = 0.05 * c->v_oc, hi = c->v_oc, v = c->v > lo && c->v < hi ? c->v : c->v_oc;
-	double Rp = c->pack->r_ohm, P = c->avionics_w;
-	for (int it = 0; it < 60; it++) {
-		double di, ib = drive_bus_current(c->r, v, c->throttle, omega, &di);
-		double h = v - c->v_oc + Rp * (c->n * ib + P / v), dh = 1 + Rp * (c->n * di - P / (v * v));
-		if (h > 0)
-			hi = v;
-		else
-			lo = v;
-		double vn = dh > 0 ? v - h / dh : 0.5 * (lo + hi);
-		if (!(vn > lo && vn < hi))
-			vn = 0.5 * (lo + hi);
-		if (fabs(vn - v) <= 1e-14 * c->v_oc) {
-			*v_out = vn;
+	const struct esc *e = &c->r->esc;
+	double d = esc_duty(e, c->throttle), g = e->pwm_g_s * (d * (1 - d)) * (d * (1 - d));
+	double R = motor_r_ohm(c->r->motor) + e->r_ohm, emf = omega / c->r->motor->kv_rad_per_s_per_V;
+	double k = c->pack->r_ohm * c->n, cc = c->pack->r_ohm * c->avionics_w;
+	/* branch currents I = (p V - q) / R: diode (p = d, q = e + (1 - d) V_f), regenerating (p = d, q = e), none */
+	const double p[3] = {d, d, 0}, q[3] = {emf + (1 - d) * e->diode_v, emf, 0};
+	for (int br = 0; br < 3; br++) {
+		double a = 1 + k * (d * p[br] / R + g), b = c->v_oc + k * d * q[br] / R;
+		double disc = b * b - 4 * a * cc;
+		if (!(disc >= 0))
+			continue;
+		double v = (b + sqrt(disc)) / (2 * a);
+		if (!(v > 0.05 * c->v_oc))
+			continue;
+		double i = drive_current(c->r->motor, e, v, c->throttle, omega);
+		bool on_branch = br == 0 ? i > 0 : br == 1 ? i < 0 : i == 0;
+		if (on_branch) {
+			*v_out = v;
 			return true;
 		}
-		if (hi - lo <= 1e-14 * c->v_oc) {
-			*v_out = 0.5 * (lo + hi);
-			return hi < c->v_oc || h > 0; /* a root, not the clamp at 5 % */
-		}
-		v = vn;
 	}
-	*v_out = v;
-	return true;
+	return false;
 }
 
 /* Motor torque on the bus at omega minus the propeller's (falls with omega). */
@@ -417,7 +417,8 @@ static double joint_gain(struct joint_ctx *c, double omega, double v)
 	return fabs(c->pack->r_ohm * dI);
 }
 
-/* The joint solve; false when the fixed point must decide (see above). */
+/* The joint solve; false when the fixed point must decide (see above),
+ * *collapse when the bus collapses (op and bus then hold the state found). */
 static bool joint_solve(const struct rotor *r, int n, const struct atmosphere *atm, const struct pack *pack,
 			double v_oc, double avionics_w, double throttle, double v_axial, struct rotor_op *op,
 			struct bus_op *bus, bool *collapse)
@@ -438,17 +439,12 @@ static bool joint_solve(const struct rotor *r, int n, const struct atmosphere *a
 		return false;
 	joint_balance(omega, &c);
 	double v = c.v;
-	if (c.collapsed || v < JOINT_MIN_SAG * v_oc || drive_current(r->motor, &r->esc, v, throttle, omega) <= 0)
-		return false;
-	double gain = joint_gain(&c, omega, v);
-	if (!isfinite(gain) || (gain > JOINT_GAIN_LO && gain < JOINT_GAIN_HI))
-		return false;
-	if (gain >= JOINT_GAIN_HI) {
-		*collapse = true;
-		return true;
-	}
 	fill_op(r, atm, v, throttle, omega, v_axial, op);
 	fill_bus(pack, v_oc, v, n * op->bus_current_a + avionics_w / v, bus);
+	if (op->motor_current_a <= 0)
+		return false; /* not driving: the gain below is the conduction branch's */
+	double gain = joint_gain(&c, omega, v);
+	*collapse = c.collapsed || !(gain < 1.0);
 	return true;
 }
 
@@ -463,13 +459,9 @@ enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 	    joint_solve(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, op, bus, &collapse)) {
 		if (!collapse)
 			return RS_OK;
-		/* the fixed point's message: its first iterate's current */
-		struct rotor_op full;
-		double i = 0;
-		if (rotor_at_throttle(r, atm, v_oc, throttle, v_axial, &full, NULL) == RS_OK)
-			i = n_rotors * full.bus_current_a + avionics_w / v_oc;
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
-				    "the pack cannot deliver %.1f A: the bus collapses", i);
+				    "the pack cannot deliver %.1f A: the bus collapses (%.0f %% sag, past its "
+				    "maximum-power point)", bus->current_a, 100 * (1 - bus->v_bus / v_oc));
 	}
 	struct bus_ctx c = {r, n_rotors, atm, avionics_w, v_axial, NULL, throttle};
 	return bus_solve(pack, v_oc, throttle_load, &c, op, bus, err);
