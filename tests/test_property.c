@@ -4,13 +4,20 @@
  * one carries a reason and a message, and nothing hangs (a watchdog aborts
  * the program if the whole set takes more than WATCHDOG_S: the solvers'
  * own iteration caps are what this exercises). Every 25th candidate also
- * runs stage 3 (trims and control margins). */
+ * runs stage 3 (trims and control margins).
+ *
+ * test_flight_time_reference takes passed designs on Earth, Titan and Mars
+ * and holds the stage-2 figures to independent references: the hover and
+ * mixed flight times to a fine-step RK4 integration of dSOC/dt = -I/C in
+ * time (1e-3 relative), the full-throttle figures to the fixed-point bus
+ * solve (1e-6 relative). */
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "eval.h"
+#include "point.h"
 #include "testdesign.h"
 
 #define N_DESIGNS 10000
@@ -114,10 +121,164 @@ static void test_random_designs(void **state)
 			eval_env_free(&env[p][q]);
 }
 
+/* ---- stage 2 against independent references ------------------------------ */
+
+#define REF_STEPS 4000      /* RK4 steps over the expected flight time */
+#define REF_PER_PLANET 25   /* passed designs compared on each planet */
+#define FLIGHT_TIME_RTOL 1e-3
+#define FIGURE_RTOL 1e-6
+
+/* dSOC/dt under the load at state of charge s (false when the load fails). */
+static bool soc_rate(const struct pack *pk, struct point_load *lc, double s, double *rate)
+{
+	double i;
+	if (point_flight_load(battery_pack_ocv(pk, s), lc, &i) != RS_OK || !(i > 0))
+		return false;
+	*rate = -i / (3600.0 * pk->capacity_Ah);
+	return true;
+}
+
+static bool rk4_step(const struct pack *pk, struct point_load *lc, double s, double dt, double *s_next)
+{
+	double k1, k2, k3, k4;
+	if (!soc_rate(pk, lc, s, &k1) || !soc_rate(pk, lc, s + 0.5 * dt * k1, &k2) ||
+	    !soc_rate(pk, lc, s + 0.5 * dt * k2, &k3) || !soc_rate(pk, lc, s + dt * k3, &k4))
+		return false;
+	*s_next = s + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0;
+	return true;
+}
+
+/* The time from a full pack to the usable fraction, stepping in time; the
+ * last step is cut to end on the usable charge (secant on its length). */
+static bool reference_time(const struct pack *pk, struct point_load *lc, double t_guess, double *t_out)
+{
+	double s = 1.0, t = 0, s_end = 1.0 - pk->usable_fraction, dt = t_guess / REF_STEPS, sn;
+	for (int k = 0; k < 4 * REF_STEPS; k++) {
+		if (!rk4_step(pk, lc, s, dt, &sn))
+			return false;
+		if (sn > s_end) {
+			s = sn;
+			t += dt;
+			continue;
+		}
+		double h = dt * (s - s_end) / (s - sn);
+		for (int it = 0; it < 3; it++) {
+			double sh;
+			if (!rk4_step(pk, lc, s, h, &sh))
+				return false;
+			double rate;
+			if (!soc_rate(pk, lc, sh, &rate))
+				return false;
+			h -= (sh - s_end) / rate;
+		}
+		*t_out = t + h;
+		return true;
+	}
+	return false;
+}
+
+static void expect_close(const char *what, double got, double ref, double rtol, long i)
+{
+	if (!(fabs(got - ref) <= rtol * fabs(ref))) {
+		print_error("design %ld: %s %.12g, reference %.12g (relative %.3g, tolerance %.1g)\n", i, what, got, ref,
+			    fabs(got - ref) / fabs(ref), rtol);
+		fail();
+	}
+}
+
+/* One passed candidate against the references. */
+static void compare_reference(const struct eval_candidate *c, const struct eval_result *r, long i, double *worst)
+{
+	struct design_build b;
+	struct rs_error err;
+	assert_int_equal(eval_build(c, &b, &err), RS_OK);
+	int n = b.layout.n;
+	double t_hover = b.mass.total_kg * b.atm.g_mps2 / n, t;
+	struct point_load lc = {.rotor = &b.rotor, .n = n, .atm = &b.atm, .pack = &b.pack,
+				.avionics_w = DESIGN_AVIONICS_W, .thrust_N = t_hover};
+	assert_true(reference_time(&b.pack, &lc, r->flight_time_hover_s, &t));
+	expect_close("hover flight time", r->flight_time_hover_s, t, FLIGHT_TIME_RTOL, i);
+	worst[0] = fmax(worst[0], fabs(r->flight_time_hover_s / t - 1));
+	struct point_load lm = lc;
+	memset(lm.held, 0, sizeof lm.held);
+	lm.mixed = true;
+	if (r->flight_time_mixed_s > 0 && reference_time(&b.pack, &lm, r->flight_time_mixed_s, &t)) {
+		expect_close("mixed flight time", r->flight_time_mixed_s, t, FLIGHT_TIME_RTOL, i);
+		worst[1] = fmax(worst[1], fabs(r->flight_time_mixed_s / t - 1));
+	}
+	struct rotor_op op;
+	struct bus_op bus;
+	if (rotor_bus_at_throttle_fixed_point(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, 1.0, 0, &op,
+					      &bus, &err) == RS_OK) {
+		expect_close("thrust-to-weight", r->thrust_to_weight, n * op.thrust_N / (b.mass.total_kg * b.atm.g_mps2),
+			     FIGURE_RTOL, i);
+		expect_close("full-throttle motor current", r->max_motor_current_a, op.motor_current_a, FIGURE_RTOL, i);
+		expect_close("full-throttle battery current", r->max_battery_current_a, bus.current_a, FIGURE_RTOL, i);
+		worst[2] = fmax(worst[2], fabs(r->max_battery_current_a / bus.current_a - 1));
+	}
+}
+
+static void test_flight_time_reference(void **state)
+{
+	(void)state;
+	size_t nm, np, nb, npl, nl;
+	const struct motor *motors = rs_db_motors(db, &nm);
+	const struct prop *props = rs_db_props(db, &np);
+	const struct battery *bats = rs_db_batteries(db, &nb);
+	const struct planet *planets = rs_db_planets(db, &npl);
+	const struct frame_layout *layouts = rs_db_layouts(db, &nl);
+	assert_true(npl >= 3);
+	static struct eval_env env[N_PROPS][3];
+	struct rs_error err;
+	for (int p = 0; p < N_PROPS; p++) {
+		const struct prop *pr = &props[(size_t)p * np / N_PROPS];
+		struct prop_model *src = prop_model_create(pr, "bemt", rs_db_airfoil_dir(db), &err);
+		assert_non_null(src);
+		for (size_t q = 0; q < 3; q++)
+			assert_int_equal(eval_env_init(&env[p][q], pr, src, &planets[q], 0, NAN, &err), RS_OK);
+		prop_model_free(src);
+	}
+	struct eval_limits lim;
+	eval_limits_default(&lim);
+	int compared[3] = {0, 0, 0};
+	double worst[3] = {0, 0, 0};
+	rng = 0x2545f4914f6cdd1dULL;
+	for (long i = 0; i < 200000 && (compared[0] + compared[1] + compared[2]) < 3 * REF_PER_PLANET; i++) {
+		struct eval_candidate c;
+		memset(&c, 0, sizeof c);
+		int p = (int)(next() % N_PROPS), q = (int)(next() % 3);
+		const struct eval_env *group[1] = {&env[p][q]};
+		c.layout = &layouts[next() % nl];
+		c.motor = &motors[next() % nm];
+		c.battery = &bats[next() % nb];
+		c.cells = (int)(next() % 13);
+		c.parallel = 1 + (int)(next() % 3);
+		c.payload_kg = uniform(0, 5);
+		c.env = &env[p][q];
+		c.group = group;
+		c.ngroup = 1;
+		struct eval_result r;
+		eval_run(&c, &lim, &r);
+		if (r.reason != EVAL_PASS || compared[q] >= REF_PER_PLANET)
+			continue;
+		compare_reference(&c, &r, i, worst);
+		compared[q]++;
+	}
+	printf("  stage 2 against the references on %d Earth, %d Titan, %d Mars designs: flight time hover %.2g, "
+	       "mixed %.2g, full-throttle battery current %.2g (largest relative differences)\n",
+	       compared[0], compared[1], compared[2], worst[0], worst[1], worst[2]);
+	for (int k = 0; k < 3; k++)
+		assert_int_equal(compared[k], REF_PER_PLANET);
+	for (int p = 0; p < N_PROPS; p++)
+		for (size_t q = 0; q < 3; q++)
+			eval_env_free(&env[p][q]);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_random_designs),
+		cmocka_unit_test(test_flight_time_reference),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -463,6 +463,15 @@ enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 				    "the pack cannot deliver %.1f A: the bus collapses (%.0f %% sag, past its "
 				    "maximum-power point)", bus->current_a, 100 * (1 - bus->v_bus / v_oc));
 	}
+	return rotor_bus_at_throttle_fixed_point(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, op, bus,
+						 err);
+}
+
+enum rs_status rotor_bus_at_throttle_fixed_point(const struct rotor *r, int n_rotors, const struct atmosphere *atm,
+						 const struct pack *pack, double v_oc, double avionics_w,
+						 double throttle, double v_axial, struct rotor_op *op,
+						 struct bus_op *bus, struct rs_error *err)
+{
 	struct bus_ctx c = {r, n_rotors, atm, avionics_w, v_axial, NULL, throttle};
 	return bus_solve(pack, v_oc, throttle_load, &c, op, bus, err);
 }

@@ -97,11 +97,22 @@ enum rs_status rotor_bus_held(const struct rotor *r, const struct rotor_hold *h,
 			      const struct atmosphere *atm, const struct pack *pack, double v_oc,
 			      double avionics_w, struct rotor_op *op, struct bus_op *bus, struct rs_error *err);
 
-/* N identical rotors at throttle t on the sagging pack. */
+/* N identical rotors at throttle t on the sagging pack: one root in the
+ * speed, the bus in closed form at each speed (rotor.c). RS_ERANGE when the
+ * bus collapses: no state above 5 % of v_oc, or the pack past its
+ * maximum-power point (the sag's feedback gain R_pack |dI/dV| >= 1). */
 enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 				     const struct atmosphere *atm, const struct pack *pack,
 				     double v_oc, double avionics_w, double throttle,
 				     double v_axial, struct rotor_op *op, struct bus_op *bus,
 				     struct rs_error *err);
+
+/* The same by the fixed point V <- V_oc - R_pack I(V), the speed re-solved
+ * on every iterate (slower; it fails to converge past the maximum-power
+ * point). The tests' reference, and the solve for a rotor standing still. */
+enum rs_status rotor_bus_at_throttle_fixed_point(const struct rotor *r, int n_rotors, const struct atmosphere *atm,
+						 const struct pack *pack, double v_oc, double avionics_w,
+						 double throttle, double v_axial, struct rotor_op *op,
+						 struct bus_op *bus, struct rs_error *err);
 
 #endif
