@@ -5,10 +5,14 @@
  *  - one prop_eval of the blade-element model;
  *  - the sweep's rates (bench_sweep) and its peak memory at two sizes ten
  *    times apart (bench_memory);
- *  - the build report of the default mission (bench_report). */
+ *  - the build report of the default mission (bench_report);
+ *  - timed command-line runs: select on Earth and Titan, the full shipped
+ *    space (bench_cli), and the fuzz rates of the last `make fuzz`;
+ *  - at the end, each figure of the speed targets beside its target. */
 #define _GNU_SOURCE /* nftw */
 #include <ftw.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,11 +28,51 @@
 #include "sweep.h"
 #include "trimset.h"
 
+/* Every figure of the issue's target table, printed again at the end beside
+ * its target. */
+struct figure {
+	const char *name;
+	double value;
+	const char *unit;
+	const char *target;
+	double limit; /* the target as a number: met when value <= limit (>= when ge) */
+	bool ge;
+};
+static struct figure figures[16];
+static int nfig;
+
+static void record(const char *name, double value, const char *unit, const char *target, double limit, bool ge)
+{
+	if (nfig < (int)(sizeof figures / sizeof figures[0]))
+		figures[nfig++] = (struct figure){name, value, unit, target, limit, ge};
+}
+
+static void print_figures(void)
+{
+	printf("\n%-58s %14s  %-12s %s\n", "figure (2-core machine)", "measured", "target", "met");
+	for (int i = 0; i < nfig; i++) {
+		const struct figure *f = &figures[i];
+		char v[40];
+		if (isfinite(f->value))
+			snprintf(v, sizeof v, "%.3g %s", f->value, f->unit);
+		else
+			snprintf(v, sizeof v, "not run");
+		bool met = f->ge ? f->value >= f->limit : f->value <= f->limit;
+		printf("%-58s %14s  %-12s %s\n", f->name, v, f->target, !isfinite(f->value) ? "-" : met ? "yes" : "no");
+	}
+}
+
 static double now(void)
 {
 	struct timespec t;
 	clock_gettime(CLOCK_MONOTONIC, &t);
 	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
 }
 
 static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
@@ -92,6 +136,8 @@ static int bench_sweep(const struct rs_db *db)
 	s.lim.min_thrust_to_weight = 2;
 	s.lim.max_hover_throttle = 0.8;
 	s.lim.current_limits = true;
+	s.lim.min_flight_time_s = 600; /* as data/missions/sweep-full.ini */
+	s.lim.max_tip_mach = 0.85;
 	double t0 = now();
 	struct sweep *w = sweep_create(&s, db, 2, &err);
 	if (!w) {
@@ -119,6 +165,35 @@ static int bench_sweep(const struct rs_db *db)
 		       th, th > 1 ? "s" : "", rate1[th - 1], rate1[th - 1] / th, rejected, n1);
 	}
 	printf("sweep stage 1 speed-up, 2 threads: %.2f\n", rate1[1] / rate1[0]);
+	/* stage 2 alone, candidate by candidate (the best of 3 runs of each), on
+	 * the stage-2 candidates of 20 000 spread evenly over the full space */
+	{
+		long n = 20000, k = 0;
+		uint64_t stride = sweep_size(&s) / (uint64_t)n;
+		double *dt = malloc((size_t)n * sizeof *dt);
+		for (long i = 0; dt && i < n; i++) {
+			struct eval_candidate c;
+			struct eval_result r;
+			sweep_candidate(w, (uint64_t)i * stride + 7, &c);
+			eval_stage1(&c, &s.lim, &r);
+			if (r.reason != EVAL_PASS)
+				continue;
+			double best = INFINITY;
+			for (int rep = 0; rep < 3; rep++) {
+				double t = now();
+				eval_stage2(&c, &s.lim, &r);
+				best = fmin(best, now() - t);
+			}
+			dt[k++] = best;
+		}
+		if (dt && k > 0) {
+			qsort(dt, (size_t)k, sizeof *dt, cmp_double);
+			printf("sweep stage 2, per candidate (%ld stage-2 candidates spread over the full space): median %.1f us, "
+			       "90th percentile %.1f us\n", k, 1e6 * dt[k / 2], 1e6 * dt[k * 9 / 10]);
+			record("stage 2, median per candidate", 1e6 * dt[k / 2], "us", "<= 10 us", 10, false);
+		}
+		free(dt);
+	}
 	double rate2[2] = {0, 0};
 	for (int th = 1; th <= 2; th++) {
 		FILE *f = fopen("/dev/null", "w");
@@ -134,9 +209,89 @@ static int bench_sweep(const struct rs_db *db)
 		fclose(f);
 	}
 	printf("sweep stages 1-2 speed-up, 2 threads: %.2f\n", rate2[1] / rate2[0]);
+	record("2 threads vs 1 (stages 1-2)", rate2[1] / rate2[0], "x", ">= 1.9", 1.9, true);
 	sweep_free(w);
 	sweep_space_free(&s);
 	return 0;
+}
+
+/* Wall time of `bin args...` (stdout to /dev/null), NAN when it fails. */
+static double timed_run(const char *bin, const char *const *args)
+{
+	char *argv[16];
+	int n = 0;
+	argv[n++] = (char *)bin;
+	for (; args[n - 1] && n < 15; n++)
+		argv[n] = (char *)args[n - 1];
+	argv[n] = NULL;
+	fflush(stdout);
+	fflush(stderr);
+	double t0 = now();
+	pid_t pid = fork();
+	if (pid == 0) {
+		if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+			_exit(127);
+		execv(bin, argv);
+		_exit(127);
+	}
+	int status = 0;
+	if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+		fprintf(stderr, "bench: %s %s failed\n", bin, args[0]);
+		return NAN;
+	}
+	return now() - t0;
+}
+
+/* The timed command-line runs of the target table: select on Earth and on
+ * Titan, the full shipped space (stages 1-2). */
+static void bench_cli(const char *bin)
+{
+	static const char *const sel_e[] = {"select", "--payload", "1kg", "--planet", "earth", "--threads", "2", NULL};
+	static const char *const sel_t[] = {"select", "--payload", "1kg", "--planet", "titan", "--threads", "2", NULL};
+	char out[64];
+	snprintf(out, sizeof out, "/tmp/rs-bench-full-%ld.csv", (long)getpid());
+	const char *const full[] = {"sweep", "data/missions/sweep-full.ini", "--out", out, "--threads", "2",
+				    "--checks", "0", NULL};
+	double te = timed_run(bin, sel_e), tt = timed_run(bin, sel_t);
+	printf("select --payload 1kg, 2 threads: Earth %.1f s, Titan %.1f s\n", te, tt);
+	record("select --payload 1kg --planet earth, 2 threads", te, "s", "<= 5 s", 5, false);
+	record("select --payload 1kg --planet titan, 2 threads", tt, "s", "<= 5 s", 5, false);
+	double tf = timed_run(bin, full);
+	printf("sweep data/missions/sweep-full.ini (stages 1-2), 2 threads: %.1f s\n", tf);
+	record("sweep-full.ini, stages 1-2, 2 threads", tf, "s", "<= 60 s", 60, false);
+	const char *sfx[] = {"", "-top.csv", "-pareto.csv", "-summary.json", "-checks.csv"};
+	for (size_t i = 0; i < sizeof sfx / sizeof *sfx; i++) {
+		char path[128];
+		snprintf(path, sizeof path, "%.*s%s", (int)(strlen(out) - (i ? 4 : 0)), out, sfx[i]);
+		remove(path);
+	}
+}
+
+/* The fuzz rates of the last `make fuzz` (build-fuzz/fuzz_*.log), if any. */
+static void bench_fuzz_logs(void)
+{
+	static const char *const h[] = {"csv", "units", "geometry", "ini", "space"};
+	double slowest = INFINITY;
+	int found = 0;
+	for (size_t i = 0; i < sizeof h / sizeof *h; i++) {
+		char path[64], line[256];
+		snprintf(path, sizeof path, "build-fuzz/fuzz_%s.log", h[i]);
+		FILE *f = fopen(path, "r");
+		if (!f)
+			continue;
+		double rate = NAN;
+		while (fgets(line, sizeof line, f))
+			if (strncmp(line, "stat::average_exec_per_sec:", 27) == 0)
+				rate = atof(line + 27);
+		fclose(f);
+		if (isfinite(rate)) {
+			printf("fuzz_%s (last make fuzz): %.0f executions/s\n", h[i], rate);
+			slowest = fmin(slowest, rate);
+			found++;
+		}
+	}
+	record("fuzz executions per second, slowest harness (make fuzz)", found ? slowest : (double)NAN, "/s",
+	       ">= 20000", 20000, true);
 }
 
 /* Peak memory of `rotorsizer sweep` (stages 1-2, the CSV stream and the side
@@ -210,6 +365,7 @@ static int bench_memory(const char *bin)
 		printf("sweep peak memory (rotorsizer sweep, stages 1-2, 2 threads): %llu candidates %ld kB (%.1f s), %llu candidates %ld kB (%.1f s)\n",
 		       rows[0], rss_kb[0], secs[0], rows[1], rss_kb[1], secs[1]);
 		printf("sweep peak memory ratio, 10x the candidates: %.3f\n", (double)rss_kb[1] / (double)rss_kb[0]);
+		record("peak memory, 10x the candidates", (double)rss_kb[1] / (double)rss_kb[0], "x", "<= 1.2", 1.2, false);
 	}
 	return rc;
 }
@@ -282,9 +438,16 @@ int main(int argc, char **argv)
 	printf("prop_eval (BEMT): %6.1f us\n", 1e6 * t_prop);
 	printf("10 s rotor-out simulation, hexacopter (CVODE Adams, 250 Hz controller): %8.2f ms (best of 5; %ld RHS, %ld steps)\n",
 	       1e3 * best, sr.m.rhs_evals, sr.m.steps);
+	record("full trim set, hexacopter", 1e3 * t_set, "ms", "<= 1 ms", 1, false);
+	record("10 s rotor-out simulation, hexacopter", 1e3 * best, "ms", "<= 10 ms", 10, false);
 	design_build_free(&b);
 	int brc = bench_report(db, &d);
 	brc |= bench_sweep(db);
 	rs_db_close(db);
-	return bench_memory(argc > 1 ? argv[1] : "build/rotorsizer") || brc;
+	const char *bin = argc > 1 ? argv[1] : "build/rotorsizer";
+	brc |= bench_memory(bin);
+	bench_cli(bin);
+	bench_fuzz_logs();
+	print_figures();
+	return brc;
 }
