@@ -460,8 +460,7 @@ enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 		if (!collapse)
 			return RS_OK;
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
-				    "the pack cannot deliver %.1f A: the bus collapses (%.0f %% sag, past its "
-				    "maximum-power point)", bus->current_a, 100 * (1 - bus->v_bus / v_oc));
+				    "the pack cannot deliver %.1f A: the bus collapses (%.0f %% sag, past peak power)", bus->current_a, 100 * (1 - bus->v_bus / v_oc));
 	}
 	return rotor_bus_at_throttle_fixed_point(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, op, bus,
 						 err);
