@@ -116,13 +116,12 @@ static void rotor_loads(const struct trim_vehicle *tv, const struct trim_case *c
 	}
 }
 
-int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
-	      double *f, double *grad, double *res, double *jac)
+/* The m balance residuals at x from the loads L, and their Jacobian (may be NULL). */
+static int balance(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
+		   const struct loads *L, double *res, double *jac)
 {
 	const struct vehicle *v = tv->v;
 	int n = v->n, nx = n + 2, ith = n, iv = n + 1;
-	struct loads L;
-	rotor_loads(tv, c, x, &L);
 	/* body force and moment, and their derivatives */
 	double FM[6] = {0}, dFM[6][XMAX];
 	memset(dFM, 0, sizeof dFM);
@@ -130,11 +129,11 @@ int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const do
 		const double *r = v->pos_m[i], *nb = v->axis[i];
 		double rxn[3] = {r[1] * nb[2] - r[2] * nb[1], r[2] * nb[0] - r[0] * nb[2], r[0] * nb[1] - r[1] * nb[0]};
 		for (int a = 0; a < 3; a++) {
-			FM[a] += L.T[i] * nb[a];
-			FM[3 + a] += L.T[i] * rxn[a] - v->spin[i] * L.Q[i] * nb[a];
+			FM[a] += L->T[i] * nb[a];
+			FM[3 + a] += L->T[i] * rxn[a] - v->spin[i] * L->Q[i] * nb[a];
 			for (int k = 0; k < nx; k++) {
-				dFM[a][k] += L.dT[i][k] * nb[a];
-				dFM[3 + a][k] += L.dT[i][k] * rxn[a] - v->spin[i] * L.dQ[i][k] * nb[a];
+				dFM[a][k] += L->dT[i][k] * nb[a];
+				dFM[3 + a][k] += L->dT[i][k] * rxn[a] - v->spin[i] * L->dQ[i][k] * nb[a];
 			}
 		}
 	}
@@ -181,34 +180,53 @@ int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const do
 		}
 		}
 	}
-	if (f) {
+	return m;
+}
+
+/* The objective at x from the loads L: electric power, or minus the tilt
+ * or speed for the "max" cases; its gradient (may be NULL). */
+static double objective_at(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
+			   const struct loads *L, double *grad)
+{
+	int n = tv->v->n, nx = n + 2, ith = n, iv = n + 1;
+	double f;
+	if (grad)
+		memset(grad, 0, nx * sizeof *grad);
+	switch (c->kind) {
+	case TRIM_MAX_TILT:
+		f = -x[ith];
 		if (grad)
-			memset(grad, 0, nx * sizeof *grad);
-		switch (c->kind) {
-		case TRIM_MAX_TILT:
-			*f = -th;
-			if (grad)
-				grad[ith] = -1;
-			break;
-		case TRIM_MAX_CLIMB:
-		case TRIM_MAX_SPEED:
-			*f = -V;
-			if (grad)
-				grad[iv] = -1;
-			break;
-		default:
-			*f = tv->avionics_w;
-			for (int i = 0; i < n; i++) {
-				double dPw, dPq;
-				*f += trim_rotor_power(tv, x[i], L.Q[i], &dPw, &dPq, NULL);
-				if (grad) {
-					grad[i] += dPw;
-					for (int k = 0; k < nx; k++)
-						grad[k] += dPq * L.dQ[i][k];
-				}
+			grad[ith] = -1;
+		break;
+	case TRIM_MAX_CLIMB:
+	case TRIM_MAX_SPEED:
+		f = -x[iv];
+		if (grad)
+			grad[iv] = -1;
+		break;
+	default:
+		f = tv->avionics_w;
+		for (int i = 0; i < n; i++) {
+			double dPw, dPq;
+			f += trim_rotor_power(tv, x[i], L->Q[i], &dPw, &dPq, NULL);
+			if (grad) {
+				grad[i] += dPw;
+				for (int k = 0; k < nx; k++)
+					grad[k] += dPq * L->dQ[i][k];
 			}
 		}
 	}
+	return f;
+}
+
+int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
+	      double *f, double *grad, double *res, double *jac)
+{
+	struct loads L;
+	rotor_loads(tv, c, x, &L);
+	int m = balance(tv, c, x, &L, res, jac);
+	if (f)
+		*f = objective_at(tv, c, x, &L, grad);
 	return m;
 }
 
@@ -223,6 +241,11 @@ struct solver {
 	double x[XMAX];           /* the full vector (fixed entries kept here) */
 	double fscale, rscale[ROWS_MAX];
 	int evals;
+	/* the loads at the last x: SLSQP asks for the objective and the
+	 * constraints at the same point, one rotor_loads serves both */
+	bool cached;
+	double cache_x[XMAX];
+	struct loads cache;
 };
 
 static void expand(struct solver *s, const double *y)
@@ -231,13 +254,25 @@ static void expand(struct solver *s, const double *y)
 		s->x[s->free_idx[k]] = s->scale[s->free_idx[k]] * y[k];
 }
 
+/* expand(y) and the loads at that x, computed once per point. */
+static const struct loads *loads_at(struct solver *s, const double *y)
+{
+	expand(s, y);
+	if (!s->cached || memcmp(s->cache_x, s->x, s->nx * sizeof *s->x) != 0) {
+		rotor_loads(s->tv, s->c, s->x, &s->cache);
+		memcpy(s->cache_x, s->x, s->nx * sizeof *s->x);
+		s->cached = true;
+	}
+	return &s->cache;
+}
+
 static double objective(unsigned nf, const double *y, double *grad, void *data)
 {
 	struct solver *s = data;
-	double f, g[XMAX];
-	expand(s, y);
+	double g[XMAX];
+	const struct loads *L = loads_at(s, y);
 	s->evals++;
-	trim_eval(s->tv, s->c, s->x, &f, grad ? g : NULL, NULL, NULL);
+	double f = objective_at(s->tv, s->c, s->x, L, grad ? g : NULL);
 	if (grad)
 		for (unsigned k = 0; k < nf; k++)
 			grad[k] = g[s->free_idx[k]] * s->scale[s->free_idx[k]] / s->fscale;
@@ -248,8 +283,8 @@ static void constraints(unsigned m, double *out, unsigned nf, const double *y, d
 {
 	struct solver *s = data;
 	double r[ROWS_MAX], J[ROWS_MAX * XMAX];
-	expand(s, y);
-	trim_eval(s->tv, s->c, s->x, NULL, NULL, r, grad ? J : NULL);
+	const struct loads *L = loads_at(s, y);
+	balance(s->tv, s->c, s->x, L, r, grad ? J : NULL);
 	for (unsigned j = 0; j < m; j++) {
 		out[j] = r[j] / s->rscale[j];
 		if (grad)
