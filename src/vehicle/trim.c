@@ -566,9 +566,63 @@ static void closest_balance(struct solver *s, double *y, const double *lb, const
 	nlopt_destroy(o);
 }
 
-static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct trim_case *c,
-				   bool fallback, struct trim_result *out, struct rs_error *err)
+/* Why a case did not trim: not enough thrust, the battery, or which
+ * balance is left open at the speeds that come closest to one (these are
+ * then the speeds reported). */
+static void explain_failure(struct solver *s, const int *rows, double v_bus, const double *y_init,
+			    const double *lb, const double *ub, struct trim_result *out)
 {
+	const struct trim_vehicle *tv = s->tv;
+	const struct trim_case *c = s->c;
+	int n = s->n;
+	double W = tv->v->mass_kg * tv->g;
+	double tmax = 0;
+	for (int i = 0; i < n; i++)
+		if (c->failed_rotor != i + 1) {
+			struct proptab_out po;
+			proptab_eval(tv->tab, omega_max(tv, v_bus, 0), 0, &po);
+			tmax += po.thrust_N;
+		}
+	double yc[XMAX];
+	for (int k = 0; k < s->nfree; k++)
+		yc[k] = fmin(ub[k], fmax(lb[k], y_init[k]));
+	closest_balance(s, yc, lb, ub);
+	expand(s, yc);
+	fill_result(tv, c, s->x, out);
+	double r[ROWS_MAX];
+	trim_eval(tv, c, s->x, NULL, NULL, r, NULL);
+	int worst = 0;
+	for (int j = 1; j < s->m; j++)
+		if (fabs(r[j]) / s->rscale[j] > fabs(r[worst]) / s->rscale[worst])
+			worst = j;
+	if (out->v_bus <= 0)
+		snprintf(out->reason, sizeof out->reason, "the battery cannot deliver the power (%.0f W)",
+			 out->electric_power_w);
+	else if (tmax < W && c->kind != TRIM_FORWARD)
+		snprintf(out->reason, sizeof out->reason,
+			 "not enough thrust: %.3g N at full speed on the working rotors for %.3g N of weight",
+			 tmax, W);
+	else
+		snprintf(out->reason, sizeof out->reason,
+			 "no balance within the rotors' speed ranges: the %s is left at %.3g %s",
+			 row_name(rows[worst]), r[worst], rows[worst] <= ROW_FZ ? "N" : "N m");
+}
+
+/* How solve_direct runs: with the COBYLA fallback or not; with the reason
+ * for a failure (closest_balance, costly) or only the verdict. */
+struct solve_opts {
+	bool fallback, explain;
+};
+
+static const struct solve_opts FULL = {true, true};
+static const struct solve_opts NO_FALLBACK = {false, true};
+static const struct solve_opts VERDICT = {true, false};  /* the result is kept only if trimmed */
+static const struct solve_opts PROBE = {false, false};
+
+static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct trim_case *c,
+				   const struct solve_opts *o, struct trim_result *out, struct rs_error *err)
+{
+	bool fallback = o->fallback, explain = o->explain;
 	const struct vehicle *v = tv->v;
 	int n = v->n;
 	memset(out, 0, sizeof *out);
@@ -703,40 +757,8 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 	}
 	out->evaluations = s.evals;
 	out->trimmed = ok;
-	if (!ok) {
-		/* say why: not enough thrust, or which balance is left open */
-		double tmax = 0;
-		for (int i = 0; i < n; i++)
-			if (c->failed_rotor != i + 1) {
-				struct proptab_out po;
-				proptab_eval(tv->tab, omega_max(tv, v_bus, 0), 0, &po);
-				tmax += po.thrust_N;
-			}
-		/* the speeds that come closest to a balance, to say what is left open */
-		double yc[XMAX];
-		for (int k = 0; k < s.nfree; k++)
-			yc[k] = fmin(ub[k], fmax(lb[k], y_init[k]));
-		closest_balance(&s, yc, lb, ub);
-		expand(&s, yc);
-		fill_result(tv, c, s.x, out);
-		double r[ROWS_MAX];
-		trim_eval(tv, c, s.x, NULL, NULL, r, NULL);
-		int worst = 0;
-		for (int j = 1; j < s.m; j++)
-			if (fabs(r[j]) / s.rscale[j] > fabs(r[worst]) / s.rscale[worst])
-				worst = j;
-		if (out->v_bus <= 0)
-			snprintf(out->reason, sizeof out->reason, "the battery cannot deliver the power (%.0f W)",
-				 out->electric_power_w);
-		else if (tmax < W && c->kind != TRIM_FORWARD)
-			snprintf(out->reason, sizeof out->reason,
-				 "not enough thrust: %.3g N at full speed on the working rotors for %.3g N of weight",
-				 tmax, W);
-		else
-			snprintf(out->reason, sizeof out->reason,
-				 "no balance within the rotors' speed ranges: the %s is left at %.3g %s",
-				 row_name(rows[worst]), r[worst], rows[worst] <= ROW_FZ ? "N" : "N m");
-	}
+	if (!ok && explain)
+		explain_failure(&s, rows, v_bus, y_init, lb, ub, out);
 	return RS_OK;
 }
 
@@ -764,7 +786,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 	enum rs_status st;
 	struct trim_case f;
 	struct trim_result r;
-	if ((st = solve_direct(tv, c, false, out, err)) != RS_OK)
+	if ((st = solve_direct(tv, c, &NO_FALLBACK, out, err)) != RS_OK)
 		return st;
 	int evals = out->evaluations;
 	double hi = c->kind == TRIM_MAX_TILT ? TRIM_TILT_BOUND_DEG : proptab_v_max(tv->tab), lo;
@@ -772,7 +794,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 		lo = case_value(c, out);
 	} else {
 		fixed_case(c, 0, &f);
-		if ((st = solve_direct(tv, &f, true, &r, err)) != RS_OK)
+		if ((st = solve_direct(tv, &f, &FULL, &r, err)) != RS_OK)
 			return st;
 		evals += r.evaluations;
 		if (!r.trimmed) { /* not even the level, static case */
@@ -786,7 +808,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 	}
 	double probe = fmin(hi, lo + fmax(1e-4 * lo, 1e-4));
 	fixed_case(c, probe, &f);
-	if ((st = solve_direct(tv, &f, false, &r, err)) != RS_OK)
+	if ((st = solve_direct(tv, &f, &PROBE, &r, err)) != RS_OK)
 		return st;
 	evals += r.evaluations;
 	if (r.trimmed) {
@@ -794,7 +816,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 		for (int it = 0; it < 50 && hi - lo > 1e-6 * (1 + hi); it++) {
 			double mid = 0.5 * (lo + hi);
 			fixed_case(c, mid, &f);
-			if ((st = solve_direct(tv, &f, false, &r, err)) != RS_OK)
+			if ((st = solve_direct(tv, &f, &PROBE, &r, err)) != RS_OK)
 				return st;
 			evals += r.evaluations;
 			if (r.trimmed)
@@ -804,7 +826,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 		}
 	}
 	fixed_case(c, lo, &f);
-	if ((st = solve_direct(tv, &f, true, &r, err)) != RS_OK)
+	if ((st = solve_direct(tv, &f, &VERDICT, &r, err)) != RS_OK)
 		return st;
 	evals += r.evaluations;
 	if (r.trimmed)
@@ -820,7 +842,7 @@ enum rs_status trim_solve(const struct trim_vehicle *tv, const struct trim_case 
 {
 	if (c->kind == TRIM_MAX_TILT || c->kind == TRIM_MAX_CLIMB || c->kind == TRIM_MAX_SPEED)
 		return solve_max(tv, c, out, err);
-	return solve_direct(tv, c, true, out, err);
+	return solve_direct(tv, c, &FULL, out, err);
 }
 
 enum rs_status trim_case_parse(const char *s, struct trim_case *c, double cg_m[2], bool *has_cg,
