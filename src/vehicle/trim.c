@@ -609,15 +609,20 @@ static void explain_failure(struct solver *s, const int *rows, double v_bus, con
 }
 
 /* How solve_direct runs: with the COBYLA fallback or not; with the reason
- * for a failure (closest_balance, costly) or only the verdict. */
+ * for a failure (closest_balance, costly) or only the verdict; from the
+ * case's own start point or from x0 (x = (omega_1..omega_n, theta, V); the
+ * entries the case fixes are taken from the case) and its bus v_bus0 (the
+ * first speed bounds come from it). */
 struct solve_opts {
 	bool fallback, explain;
+	const double *x0;
+	double v_bus0;
 };
 
-static const struct solve_opts FULL = {true, true};
-static const struct solve_opts NO_FALLBACK = {false, true};
-static const struct solve_opts VERDICT = {true, false};  /* the result is kept only if trimmed */
-static const struct solve_opts PROBE = {false, false};
+static const struct solve_opts FULL = {true, true, NULL, 0};
+static const struct solve_opts NO_FALLBACK = {false, true, NULL, 0};
+static const struct solve_opts VERDICT = {true, false, NULL, 0};  /* the result is kept only if trimmed */
+static const struct solve_opts PROBE = {false, false, NULL, 0};
 
 static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct trim_case *c,
 				   const struct solve_opts *o, struct trim_result *out, struct rs_error *err)
@@ -662,9 +667,9 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 	if (v_free)
 		v0 = 0.3 * proptab_v_max(tv->tab);
 	for (int i = 0; i < n; i++)
-		s.x[i] = (c->failed_rotor == i + 1) ? 0 : w_h / sqrt(fmax(cos(th0), 0.05));
-	s.x[n] = th0;
-	s.x[n + 1] = v0;
+		s.x[i] = (c->failed_rotor == i + 1) ? 0 : o->x0 ? o->x0[i] : w_h / sqrt(fmax(cos(th0), 0.05));
+	s.x[n] = th_free && o->x0 ? o->x0[n] : th0;
+	s.x[n + 1] = v_free && o->x0 ? o->x0[n + 1] : v0;
 	for (int i = 0; i < n; i++)
 		s.scale[i] = w_h > 0 ? w_h : 100;
 	s.scale[n] = 1.0;
@@ -688,7 +693,7 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 	for (int k = 0; k < s.nfree; k++)
 		y[k] = s.x[s.free_idx[k]] / s.scale[s.free_idx[k]];
 	memcpy(y_init, y, sizeof y);
-	double v_bus = tv->v_oc - tv->pack_r_ohm * (f0 / tv->v_oc);
+	double v_bus = o->x0 ? o->v_bus0 : tv->v_oc - tv->pack_r_ohm * (f0 / tv->v_oc);
 	struct loads L;
 	out->algorithm = "SLSQP";
 	bool ok = false;
@@ -775,6 +780,44 @@ static double case_value(const struct trim_case *c, const struct trim_result *r)
 	return c->kind == TRIM_MAX_TILT ? r->tilt_deg : c->kind == TRIM_MAX_CLIMB ? r->climb_mps : r->speed_mps;
 }
 
+/* The least-power trim of the fixed-value case f at the maximum that
+ * found: from the case's own start point (as a probe: without the fallback;
+ * when it trims, the full solve would give the very same result), then
+ * warm-started from the direct maximum at (which satisfies f's balance to the
+ * residual tolerance, on its speed bounds; its result counts only if it
+ * draws less power than at), and only then the full solve with the COBYLA
+ * fallback from the start point. r gets the result; not trimmed: keep at. */
+static enum rs_status least_power_at(const struct trim_vehicle *tv, const struct trim_case *f,
+				     const struct trim_result *at, struct trim_result *r, int *evals,
+				     struct rs_error *err)
+{
+	enum rs_status st;
+	if ((st = solve_direct(tv, f, &PROBE, r, err)) != RS_OK)
+		return st;
+	*evals += r->evaluations;
+	if (r->trimmed || !at->trimmed)
+		return RS_OK;
+	double x0[XMAX];
+	int n = tv->v->n;
+	for (int i = 0; i < n; i++)
+		x0[i] = at->omega[i];
+	x0[n] = at->tilt_deg * M_PI / 180.0;
+	x0[n + 1] = f->kind == TRIM_CLIMB ? at->climb_mps : at->speed_mps;
+	struct solve_opts warm = {false, false, x0, at->v_bus};
+	if ((st = solve_direct(tv, f, &warm, r, err)) != RS_OK)
+		return st;
+	*evals += r->evaluations;
+	if (r->trimmed) {
+		/* SLSQP may end elsewhere at more power: at is a trim of f too */
+		r->trimmed = r->electric_power_w < at->electric_power_w;
+		return RS_OK;
+	}
+	if ((st = solve_direct(tv, f, &VERDICT, r, err)) != RS_OK)
+		return st;
+	*evals += r->evaluations;
+	return RS_OK;
+}
+
 /* A "max" case: SLSQP on the value directly; its answer is then checked by
  * trying the fixed-value case a little beyond it (bisection upward if that
  * still trims, or from zero if SLSQP found nothing), and finally re-solved
@@ -806,6 +849,8 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 		}
 		lo = 0;
 	}
+	/* r holds the solve at lo when one of the probes trimmed there */
+	bool lo_trimmed = false;
 	double probe = fmin(hi, lo + fmax(1e-4 * lo, 1e-4));
 	fixed_case(c, probe, &f);
 	if ((st = solve_direct(tv, &f, &PROBE, &r, err)) != RS_OK)
@@ -813,23 +858,27 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 	evals += r.evaluations;
 	if (r.trimmed) {
 		lo = probe;
+		lo_trimmed = true;
+		struct trim_result r_lo = r;
 		for (int it = 0; it < 50 && hi - lo > 1e-6 * (1 + hi); it++) {
 			double mid = 0.5 * (lo + hi);
 			fixed_case(c, mid, &f);
 			if ((st = solve_direct(tv, &f, &PROBE, &r, err)) != RS_OK)
 				return st;
 			evals += r.evaluations;
-			if (r.trimmed)
+			if (r.trimmed) {
 				lo = mid;
-			else
+				r_lo = r;
+			} else {
 				hi = mid;
+			}
 		}
+		r = r_lo;
 	}
 	fixed_case(c, lo, &f);
-	if ((st = solve_direct(tv, &f, &VERDICT, &r, err)) != RS_OK)
+	if (!lo_trimmed && (st = least_power_at(tv, &f, out, &r, &evals, err)) != RS_OK)
 		return st;
-	evals += r.evaluations;
-	if (r.trimmed)
+	if (lo_trimmed || r.trimmed)
 		*out = r;
 	snprintf(out->name, sizeof out->name, "%s", c->name);
 	out->kind = c->kind;
