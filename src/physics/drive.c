@@ -24,7 +24,8 @@ double drive_power(const struct motor *m, const struct esc *e, double v_bus, dou
 	double kv = m->kv_rad_per_s_per_V, R = motor_r_ohm(m) + e->r_ohm;
 	double w = omega > I0_OMEGA_FLOOR ? omega : I0_OMEGA_FLOOR;
 	double i0 = omega > 0 ? motor_i0(m, omega) : 0.0;
-	double di0 = omega > 0 ? m->i0_exponent * motor_i0(m, w) / w : 0.0;
+	/* I0(w) is I0(omega) above the floor: one pow, not two */
+	double di0 = omega > 0 ? m->i0_exponent * (w == omega ? i0 : motor_i0(m, w)) / w : 0.0;
 	double i = i0 + q * kv;
 	/* d = s / (V + V_f) with s = w/Kv + I R + V_f (diode branch, I > 0);
 	 * P = V (d I + G V (d (1 - d))^2) */

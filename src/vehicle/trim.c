@@ -67,7 +67,7 @@ static void rotor_loads(const struct trim_vehicle *tv, const struct trim_case *c
 	int n = v->n, ith = n, iv = n + 1;
 	double th = x[ith], V = x[iv], s = sin(th), co = cos(th);
 	double area = M_PI * 0.25 * v->prop_diameter_m * v->prop_diameter_m;
-	memset(L, 0, sizeof *L);
+	/* no memset: every entry read (i < n, k < n + 2) is written below */
 	/* uppers and single rotors first, then the lower rotors of coaxial pairs */
 	for (int pass = 0; pass < 2; pass++) {
 		for (int i = 0; i < n; i++) {
@@ -131,9 +131,16 @@ static int balance(const struct trim_vehicle *tv, const struct trim_case *c, con
 		for (int a = 0; a < 3; a++) {
 			FM[a] += L->T[i] * nb[a];
 			FM[3 + a] += L->T[i] * rxn[a] - v->spin[i] * L->Q[i] * nb[a];
-			for (int k = 0; k < nx; k++) {
-				dFM[a][k] += L->dT[i][k] * nb[a];
-				dFM[3 + a][k] += L->dT[i][k] * rxn[a] - v->spin[i] * L->dQ[i][k] * nb[a];
+		}
+		/* a rotor's loads depend on its own speed, theta, V and a coaxial
+		 * upper rotor only: the zero entries add nothing (sums start at +0) */
+		for (int k = 0; k < nx; k++) {
+			double dT = L->dT[i][k], dQ = L->dQ[i][k];
+			if (dT == 0 && dQ == 0)
+				continue;
+			for (int a = 0; a < 3; a++) {
+				dFM[a][k] += dT * nb[a];
+				dFM[3 + a][k] += dT * rxn[a] - v->spin[i] * dQ * nb[a];
 			}
 		}
 	}
