@@ -31,6 +31,7 @@ static bool is_planar(const struct vehicle *v)
 static bool horizontal(enum trim_kind k) { return k == TRIM_FORWARD || k == TRIM_MAX_SPEED; }
 static bool vertical(enum trim_kind k) { return k == TRIM_CLIMB || k == TRIM_MAX_CLIMB; }
 static bool tilt_case(enum trim_kind k) { return k == TRIM_TILT || k == TRIM_MAX_TILT; }
+static bool max_kind(enum trim_kind k) { return k == TRIM_MAX_TILT || k == TRIM_MAX_CLIMB || k == TRIM_MAX_SPEED; }
 
 /* Which balance rows a case imposes. */
 static int case_rows(const struct trim_vehicle *tv, const struct trim_case *c, int rows[ROWS_MAX])
@@ -280,6 +281,12 @@ static double objective(unsigned nf, const double *y, double *grad, void *data)
 	const struct loads *L = loads_at(s, y);
 	s->evals++;
 	double f = objective_at(s->tv, s->c, s->x, L, grad ? g : NULL);
+	if (getenv("RS_TRIM_TRACE")) {
+		double r[ROWS_MAX], rn = 0;
+		balance(s->tv, s->c, s->x, L, r, NULL);
+		for (int j = 0; j < s->m; j++) rn = fmax(rn, fabs(r[j]));
+		fprintf(stderr, "eval %d f %.17g res %.3g x0 %.12g x1 %.12g xl %.12g\n", s->evals, f, rn, s->x[0], s->x[1], s->x[s->nx - 2]);
+	}
 	if (grad)
 		for (unsigned k = 0; k < nf; k++)
 			grad[k] = g[s->free_idx[k]] * s->scale[s->free_idx[k]] / s->fscale;
@@ -436,6 +443,38 @@ static double hover_omega(const struct proptab *tab, double T)
 	return w;
 }
 
+/* Bounds of the free variables (scaled): each rotor from 0 to its speed at
+ * full throttle on the bus v_bus (omega_max, also stored in wmax[]), the
+ * tilt and the speed within their ranges; y is clamped into them. */
+static void set_bounds(struct solver *s, double v_bus, double *y, double *lb, double *ub, double *wmax)
+{
+	const struct trim_vehicle *tv = s->tv;
+	int n = s->n;
+	struct loads L;
+	rotor_loads(tv, s->c, s->x, &L);
+	double last_vax = NAN, last_wmax = 0;
+	for (int k = 0; k < s->nfree; k++) {
+		int i = s->free_idx[k];
+		if (i < n) {
+			/* rotors in the same inflow share one bound */
+			if (L.vax[i] != last_vax) {
+				last_vax = L.vax[i];
+				last_wmax = omega_max(tv, v_bus, L.vax[i]);
+			}
+			wmax[i] = last_wmax;
+			lb[k] = 0;
+			ub[k] = wmax[i] / s->scale[i];
+		} else if (i == n) {
+			lb[k] = s->c->kind == TRIM_MAX_TILT ? 0 : -M_PI / 6;
+			ub[k] = TRIM_TILT_BOUND_DEG * M_PI / 180.0;
+		} else {
+			lb[k] = 0;
+			ub[k] = proptab_v_max(tv->tab) / s->scale[i];
+		}
+		y[k] = fmin(ub[k], fmax(lb[k], y[k]));
+	}
+}
+
 /* ---- the solve ------------------------------------------------------------ */
 
 static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
@@ -479,7 +518,7 @@ static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c
 	r->speed_mps = horizontal(c->kind) ? x[v->n + 1] : 0;
 	r->climb_mps = vertical(c->kind) ? x[v->n + 1] : 0;
 	double res[ROWS_MAX];
-	int rows[ROWS_MAX], nr = trim_eval(tv, c, x, NULL, NULL, res, NULL);
+	int rows[ROWS_MAX], nr = balance(tv, c, x, &L, res, NULL);
 	case_rows(tv, c, rows);
 	r->residual_force_N = r->residual_moment_Nm = 0;
 	for (int j = 0; j < nr; j++) {
@@ -693,40 +732,17 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 		s.free_idx[s.nfree++] = n + 1;
 	double f0;
 	trim_eval(tv, c, s.x, &f0, NULL, NULL, NULL);
-	s.fscale = (c->kind == TRIM_MAX_TILT || c->kind == TRIM_MAX_CLIMB || c->kind == TRIM_MAX_SPEED)
-			   ? 1.0 : fmax(fabs(f0), 1.0);
+	s.fscale = max_kind(c->kind) ? 1.0 : fmax(fabs(f0), 1.0);
 	/* bounds (scaled), from the bus sagging under the current solution */
 	double y[XMAX], lb[XMAX], ub[XMAX], y_init[XMAX];
 	for (int k = 0; k < s.nfree; k++)
 		y[k] = s.x[s.free_idx[k]] / s.scale[s.free_idx[k]];
 	memcpy(y_init, y, sizeof y);
 	double v_bus = o->x0 ? o->v_bus0 : tv->v_oc - tv->pack_r_ohm * (f0 / tv->v_oc);
-	struct loads L;
 	out->algorithm = "SLSQP";
 	bool ok = false;
 	for (int outer = 0; outer < 40; outer++) {
-		rotor_loads(tv, c, s.x, &L);
-		double last_vax = NAN, last_wmax = 0;
-		for (int k = 0; k < s.nfree; k++) {
-			int i = s.free_idx[k];
-			if (i < n) {
-				/* rotors in the same inflow share one bound */
-				if (L.vax[i] != last_vax) {
-					last_vax = L.vax[i];
-					last_wmax = omega_max(tv, v_bus, L.vax[i]);
-				}
-				out->omega_max[i] = last_wmax;
-				lb[k] = 0;
-				ub[k] = out->omega_max[i] / s.scale[i];
-			} else if (i == n) {
-				lb[k] = c->kind == TRIM_MAX_TILT ? 0 : -M_PI / 6;
-				ub[k] = TRIM_TILT_BOUND_DEG * M_PI / 180.0;
-			} else {
-				lb[k] = 0;
-				ub[k] = proptab_v_max(tv->tab) / s.scale[i];
-			}
-			y[k] = fmin(ub[k], fmax(lb[k], y[k]));
-		}
+		set_bounds(&s, v_bus, y, lb, ub, out->omega_max);
 		run(&s, NLOPT_LD_SLSQP, y, lb, ub);
 		expand(&s, y);
 		fill_result(tv, c, s.x, out);
@@ -896,7 +912,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 enum rs_status trim_solve(const struct trim_vehicle *tv, const struct trim_case *c,
 			  struct trim_result *out, struct rs_error *err)
 {
-	if (c->kind == TRIM_MAX_TILT || c->kind == TRIM_MAX_CLIMB || c->kind == TRIM_MAX_SPEED)
+	if (max_kind(c->kind))
 		return solve_max(tv, c, out, err);
 	return solve_direct(tv, c, &FULL, out, err);
 }
