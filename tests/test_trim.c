@@ -174,6 +174,59 @@ static void test_max_tilt_no_drag(void **state)
 	design_build_free(&b);
 }
 
+/* The "max" cases against the plain fixed-value solve (a cold start with
+ * the COBYLA fallback, the reference the search is built on), case by case:
+ *  - the symmetric hexacopter reaches its maximum at full throttle on every
+ *    rotor (a bound no search can pass), so each throttle is 1 to 1e-6;
+ *  - a brute-force bracket: the fixed case 0.1 % below the maximum trims,
+ *    0.1 % above it does not;
+ *  - the speeds reported are the least-power ones at the maximum: equal to
+ *    the fixed-value solve there to 1e-6 (speeds) and 1e-9 (power) when
+ *    that cold start trims; when it does not (the maximum is a single
+ *    feasible point, all rotors on their bounds), each rotor sits on its
+ *    bound to 1e-8 and the vertical balance, recomputed, closes to 1e-9. */
+static void test_max_against_fixed_cases(void **state)
+{
+	(void)state;
+	static const char *const maxes[] = {"max-tilt", "max-climb", "max-speed"};
+	static const char *const fixed[] = {"tilt", "climb", "forward"};
+	struct design_build b;
+	build("hex-x", NAN, &b);
+	double W = b.veh.mass_kg * b.atm.g_mps2;
+	for (int k = 0; k < 3; k++) {
+		struct trim_result r, f;
+		solve(&b, maxes[k], &r);
+		assert_true(r.trimmed);
+		double value = k == 0 ? r.tilt_deg : k == 1 ? r.climb_mps : r.speed_mps;
+		for (int i = 0; i < r.n; i++)
+			assert_close(r.throttle[i], 1, 1e-6, 0);
+		char name[64];
+		snprintf(name, sizeof name, "%s:%.17g", fixed[k], value * (1 - 1e-3));
+		solve(&b, name, &f);
+		assert_true(f.trimmed);
+		snprintf(name, sizeof name, "%s:%.17g", fixed[k], value * (1 + 1e-3));
+		solve(&b, name, &f);
+		assert_false(f.trimmed);
+		snprintf(name, sizeof name, "%s:%.17g", fixed[k], value);
+		solve(&b, name, &f);
+		printf("%s %.9g: fixed-value solve %s\n", maxes[k], value, f.trimmed ? "trims" : "does not trim");
+		if (f.trimmed) {
+			for (int i = 0; i < r.n; i++)
+				assert_close(r.omega[i], f.omega[i], 1e-6, 0);
+			assert_close(r.electric_power_w, f.electric_power_w, 1e-9, 0);
+		} else {
+			double T = 0, th = r.tilt_deg * M_PI / 180;
+			for (int i = 0; i < r.n; i++) {
+				assert_close(r.omega[i], r.omega_max[i], 1e-8, 0);
+				T += r.thrust_N[i];
+			}
+			if (k == 0)
+				assert_close(T * cos(th), W, 1e-9, 0);
+		}
+	}
+	design_build_free(&b);
+}
+
 /* Rotor failures: PNPNPN hexacopter trims only with the opposite rotor
  * stopped (Du et al. 2015); a quadcopter cannot hover; the octocopter and
  * PPNNPN keep every other rotor turning. */
@@ -239,6 +292,7 @@ int main(void)
 		cmocka_unit_test(test_gradients),
 		cmocka_unit_test(test_case_set),
 		cmocka_unit_test(test_max_tilt_no_drag),
+		cmocka_unit_test(test_max_against_fixed_cases),
 		cmocka_unit_test(test_rotor_out),
 		cmocka_unit_test(test_cg_offset),
 	};
