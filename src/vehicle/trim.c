@@ -31,6 +31,7 @@ static bool is_planar(const struct vehicle *v)
 static bool horizontal(enum trim_kind k) { return k == TRIM_FORWARD || k == TRIM_MAX_SPEED; }
 static bool vertical(enum trim_kind k) { return k == TRIM_CLIMB || k == TRIM_MAX_CLIMB; }
 static bool tilt_case(enum trim_kind k) { return k == TRIM_TILT || k == TRIM_MAX_TILT; }
+static bool max_kind(enum trim_kind k) { return k == TRIM_MAX_TILT || k == TRIM_MAX_CLIMB || k == TRIM_MAX_SPEED; }
 
 /* Which balance rows a case imposes. */
 static int case_rows(const struct trim_vehicle *tv, const struct trim_case *c, int rows[ROWS_MAX])
@@ -67,7 +68,7 @@ static void rotor_loads(const struct trim_vehicle *tv, const struct trim_case *c
 	int n = v->n, ith = n, iv = n + 1;
 	double th = x[ith], V = x[iv], s = sin(th), co = cos(th);
 	double area = M_PI * 0.25 * v->prop_diameter_m * v->prop_diameter_m;
-	memset(L, 0, sizeof *L);
+	/* no memset: every entry read (i < n, k < n + 2) is written below */
 	/* uppers and single rotors first, then the lower rotors of coaxial pairs */
 	for (int pass = 0; pass < 2; pass++) {
 		for (int i = 0; i < n; i++) {
@@ -116,13 +117,12 @@ static void rotor_loads(const struct trim_vehicle *tv, const struct trim_case *c
 	}
 }
 
-int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
-	      double *f, double *grad, double *res, double *jac)
+/* The m balance residuals at x from the loads L, and their Jacobian (may be NULL). */
+static int balance(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
+		   const struct loads *L, double *res, double *jac)
 {
 	const struct vehicle *v = tv->v;
 	int n = v->n, nx = n + 2, ith = n, iv = n + 1;
-	struct loads L;
-	rotor_loads(tv, c, x, &L);
 	/* body force and moment, and their derivatives */
 	double FM[6] = {0}, dFM[6][XMAX];
 	memset(dFM, 0, sizeof dFM);
@@ -130,11 +130,18 @@ int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const do
 		const double *r = v->pos_m[i], *nb = v->axis[i];
 		double rxn[3] = {r[1] * nb[2] - r[2] * nb[1], r[2] * nb[0] - r[0] * nb[2], r[0] * nb[1] - r[1] * nb[0]};
 		for (int a = 0; a < 3; a++) {
-			FM[a] += L.T[i] * nb[a];
-			FM[3 + a] += L.T[i] * rxn[a] - v->spin[i] * L.Q[i] * nb[a];
-			for (int k = 0; k < nx; k++) {
-				dFM[a][k] += L.dT[i][k] * nb[a];
-				dFM[3 + a][k] += L.dT[i][k] * rxn[a] - v->spin[i] * L.dQ[i][k] * nb[a];
+			FM[a] += L->T[i] * nb[a];
+			FM[3 + a] += L->T[i] * rxn[a] - v->spin[i] * L->Q[i] * nb[a];
+		}
+		/* a rotor's loads depend on its own speed, theta, V and a coaxial
+		 * upper rotor only: the zero entries add nothing (sums start at +0) */
+		for (int k = 0; k < nx; k++) {
+			double dT = L->dT[i][k], dQ = L->dQ[i][k];
+			if (dT == 0 && dQ == 0)
+				continue;
+			for (int a = 0; a < 3; a++) {
+				dFM[a][k] += dT * nb[a];
+				dFM[3 + a][k] += dT * rxn[a] - v->spin[i] * dQ * nb[a];
 			}
 		}
 	}
@@ -181,34 +188,53 @@ int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const do
 		}
 		}
 	}
-	if (f) {
+	return m;
+}
+
+/* The objective at x from the loads L: electric power, or minus the tilt
+ * or speed for the "max" cases; its gradient (may be NULL). */
+static double objective_at(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
+			   const struct loads *L, double *grad)
+{
+	int n = tv->v->n, nx = n + 2, ith = n, iv = n + 1;
+	double f;
+	if (grad)
+		memset(grad, 0, nx * sizeof *grad);
+	switch (c->kind) {
+	case TRIM_MAX_TILT:
+		f = -x[ith];
 		if (grad)
-			memset(grad, 0, nx * sizeof *grad);
-		switch (c->kind) {
-		case TRIM_MAX_TILT:
-			*f = -th;
-			if (grad)
-				grad[ith] = -1;
-			break;
-		case TRIM_MAX_CLIMB:
-		case TRIM_MAX_SPEED:
-			*f = -V;
-			if (grad)
-				grad[iv] = -1;
-			break;
-		default:
-			*f = tv->avionics_w;
-			for (int i = 0; i < n; i++) {
-				double dPw, dPq;
-				*f += trim_rotor_power(tv, x[i], L.Q[i], &dPw, &dPq, NULL);
-				if (grad) {
-					grad[i] += dPw;
-					for (int k = 0; k < nx; k++)
-						grad[k] += dPq * L.dQ[i][k];
-				}
+			grad[ith] = -1;
+		break;
+	case TRIM_MAX_CLIMB:
+	case TRIM_MAX_SPEED:
+		f = -x[iv];
+		if (grad)
+			grad[iv] = -1;
+		break;
+	default:
+		f = tv->avionics_w;
+		for (int i = 0; i < n; i++) {
+			double dPw, dPq;
+			f += trim_rotor_power(tv, x[i], L->Q[i], &dPw, &dPq, NULL);
+			if (grad) {
+				grad[i] += dPw;
+				for (int k = 0; k < nx; k++)
+					grad[k] += dPq * L->dQ[i][k];
 			}
 		}
 	}
+	return f;
+}
+
+int trim_eval(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
+	      double *f, double *grad, double *res, double *jac)
+{
+	struct loads L;
+	rotor_loads(tv, c, x, &L);
+	int m = balance(tv, c, x, &L, res, jac);
+	if (f)
+		*f = objective_at(tv, c, x, &L, grad);
 	return m;
 }
 
@@ -223,6 +249,11 @@ struct solver {
 	double x[XMAX];           /* the full vector (fixed entries kept here) */
 	double fscale, rscale[ROWS_MAX];
 	int evals;
+	/* the loads at the last x: SLSQP asks for the objective and the
+	 * constraints at the same point, one rotor_loads serves both */
+	bool cached;
+	double cache_x[XMAX];
+	struct loads cache;
 };
 
 static void expand(struct solver *s, const double *y)
@@ -231,13 +262,31 @@ static void expand(struct solver *s, const double *y)
 		s->x[s->free_idx[k]] = s->scale[s->free_idx[k]] * y[k];
 }
 
+/* expand(y) and the loads at that x, computed once per point. */
+static const struct loads *loads_at(struct solver *s, const double *y)
+{
+	expand(s, y);
+	if (!s->cached || memcmp(s->cache_x, s->x, s->nx * sizeof *s->x) != 0) {
+		rotor_loads(s->tv, s->c, s->x, &s->cache);
+		memcpy(s->cache_x, s->x, s->nx * sizeof *s->x);
+		s->cached = true;
+	}
+	return &s->cache;
+}
+
 static double objective(unsigned nf, const double *y, double *grad, void *data)
 {
 	struct solver *s = data;
-	double f, g[XMAX];
-	expand(s, y);
+	double g[XMAX];
+	const struct loads *L = loads_at(s, y);
 	s->evals++;
-	trim_eval(s->tv, s->c, s->x, &f, grad ? g : NULL, NULL, NULL);
+	double f = objective_at(s->tv, s->c, s->x, L, grad ? g : NULL);
+	if (getenv("RS_TRIM_TRACE")) {
+		double r[ROWS_MAX], rn = 0;
+		balance(s->tv, s->c, s->x, L, r, NULL);
+		for (int j = 0; j < s->m; j++) rn = fmax(rn, fabs(r[j]));
+		fprintf(stderr, "eval %d f %.17g res %.3g x0 %.12g x1 %.12g xl %.12g\n", s->evals, f, rn, s->x[0], s->x[1], s->x[s->nx - 2]);
+	}
 	if (grad)
 		for (unsigned k = 0; k < nf; k++)
 			grad[k] = g[s->free_idx[k]] * s->scale[s->free_idx[k]] / s->fscale;
@@ -248,8 +297,8 @@ static void constraints(unsigned m, double *out, unsigned nf, const double *y, d
 {
 	struct solver *s = data;
 	double r[ROWS_MAX], J[ROWS_MAX * XMAX];
-	expand(s, y);
-	trim_eval(s->tv, s->c, s->x, NULL, NULL, r, grad ? J : NULL);
+	const struct loads *L = loads_at(s, y);
+	balance(s->tv, s->c, s->x, L, r, grad ? J : NULL);
 	for (unsigned j = 0; j < m; j++) {
 		out[j] = r[j] / s->rscale[j];
 		if (grad)
@@ -394,6 +443,38 @@ static double hover_omega(const struct proptab *tab, double T)
 	return w;
 }
 
+/* Bounds of the free variables (scaled): each rotor from 0 to its speed at
+ * full throttle on the bus v_bus (omega_max, also stored in wmax[]), the
+ * tilt and the speed within their ranges; y is clamped into them. */
+static void set_bounds(struct solver *s, double v_bus, double *y, double *lb, double *ub, double *wmax)
+{
+	const struct trim_vehicle *tv = s->tv;
+	int n = s->n;
+	struct loads L;
+	rotor_loads(tv, s->c, s->x, &L);
+	double last_vax = NAN, last_wmax = 0;
+	for (int k = 0; k < s->nfree; k++) {
+		int i = s->free_idx[k];
+		if (i < n) {
+			/* rotors in the same inflow share one bound */
+			if (L.vax[i] != last_vax) {
+				last_vax = L.vax[i];
+				last_wmax = omega_max(tv, v_bus, L.vax[i]);
+			}
+			wmax[i] = last_wmax;
+			lb[k] = 0;
+			ub[k] = wmax[i] / s->scale[i];
+		} else if (i == n) {
+			lb[k] = s->c->kind == TRIM_MAX_TILT ? 0 : -M_PI / 6;
+			ub[k] = TRIM_TILT_BOUND_DEG * M_PI / 180.0;
+		} else {
+			lb[k] = 0;
+			ub[k] = proptab_v_max(tv->tab) / s->scale[i];
+		}
+		y[k] = fmin(ub[k], fmax(lb[k], y[k]));
+	}
+}
+
 /* ---- the solve ------------------------------------------------------------ */
 
 static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c, const double *x,
@@ -437,7 +518,7 @@ static void fill_result(const struct trim_vehicle *tv, const struct trim_case *c
 	r->speed_mps = horizontal(c->kind) ? x[v->n + 1] : 0;
 	r->climb_mps = vertical(c->kind) ? x[v->n + 1] : 0;
 	double res[ROWS_MAX];
-	int rows[ROWS_MAX], nr = trim_eval(tv, c, x, NULL, NULL, res, NULL);
+	int rows[ROWS_MAX], nr = balance(tv, c, x, &L, res, NULL);
 	case_rows(tv, c, rows);
 	r->residual_force_N = r->residual_moment_Nm = 0;
 	for (int j = 0; j < nr; j++) {
@@ -531,9 +612,68 @@ static void closest_balance(struct solver *s, double *y, const double *lb, const
 	nlopt_destroy(o);
 }
 
-static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct trim_case *c,
-				   bool fallback, struct trim_result *out, struct rs_error *err)
+/* Why a case did not trim: not enough thrust, the battery, or which
+ * balance is left open at the speeds that come closest to one (these are
+ * then the speeds reported). */
+static void explain_failure(struct solver *s, const int *rows, double v_bus, const double *y_init,
+			    const double *lb, const double *ub, struct trim_result *out)
 {
+	const struct trim_vehicle *tv = s->tv;
+	const struct trim_case *c = s->c;
+	int n = s->n;
+	double W = tv->v->mass_kg * tv->g;
+	double tmax = 0;
+	for (int i = 0; i < n; i++)
+		if (c->failed_rotor != i + 1) {
+			struct proptab_out po;
+			proptab_eval(tv->tab, omega_max(tv, v_bus, 0), 0, &po);
+			tmax += po.thrust_N;
+		}
+	double yc[XMAX];
+	for (int k = 0; k < s->nfree; k++)
+		yc[k] = fmin(ub[k], fmax(lb[k], y_init[k]));
+	closest_balance(s, yc, lb, ub);
+	expand(s, yc);
+	fill_result(tv, c, s->x, out);
+	double r[ROWS_MAX];
+	trim_eval(tv, c, s->x, NULL, NULL, r, NULL);
+	int worst = 0;
+	for (int j = 1; j < s->m; j++)
+		if (fabs(r[j]) / s->rscale[j] > fabs(r[worst]) / s->rscale[worst])
+			worst = j;
+	if (out->v_bus <= 0)
+		snprintf(out->reason, sizeof out->reason, "the battery cannot deliver the power (%.0f W)",
+			 out->electric_power_w);
+	else if (tmax < W && c->kind != TRIM_FORWARD)
+		snprintf(out->reason, sizeof out->reason,
+			 "not enough thrust: %.3g N at full speed on the working rotors for %.3g N of weight",
+			 tmax, W);
+	else
+		snprintf(out->reason, sizeof out->reason,
+			 "no balance within the rotors' speed ranges: the %s is left at %.3g %s",
+			 row_name(rows[worst]), r[worst], rows[worst] <= ROW_FZ ? "N" : "N m");
+}
+
+/* How solve_direct runs: with the COBYLA fallback or not; with the reason
+ * for a failure (closest_balance, costly) or only the verdict; from the
+ * case's own start point or from x0 (x = (omega_1..omega_n, theta, V); the
+ * entries the case fixes are taken from the case) and its bus v_bus0 (the
+ * first speed bounds come from it). */
+struct solve_opts {
+	bool fallback, explain;
+	const double *x0;
+	double v_bus0;
+};
+
+static const struct solve_opts FULL = {true, true, NULL, 0};
+static const struct solve_opts NO_FALLBACK = {false, true, NULL, 0};
+static const struct solve_opts VERDICT = {true, false, NULL, 0};  /* the result is kept only if trimmed */
+static const struct solve_opts PROBE = {false, false, NULL, 0};
+
+static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct trim_case *c,
+				   const struct solve_opts *o, struct trim_result *out, struct rs_error *err)
+{
+	bool fallback = o->fallback, explain = o->explain;
 	const struct vehicle *v = tv->v;
 	int n = v->n;
 	memset(out, 0, sizeof *out);
@@ -573,9 +713,9 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 	if (v_free)
 		v0 = 0.3 * proptab_v_max(tv->tab);
 	for (int i = 0; i < n; i++)
-		s.x[i] = (c->failed_rotor == i + 1) ? 0 : w_h / sqrt(fmax(cos(th0), 0.05));
-	s.x[n] = th0;
-	s.x[n + 1] = v0;
+		s.x[i] = (c->failed_rotor == i + 1) ? 0 : o->x0 ? o->x0[i] : w_h / sqrt(fmax(cos(th0), 0.05));
+	s.x[n] = th_free && o->x0 ? o->x0[n] : th0;
+	s.x[n + 1] = v_free && o->x0 ? o->x0[n + 1] : v0;
 	for (int i = 0; i < n; i++)
 		s.scale[i] = w_h > 0 ? w_h : 100;
 	s.scale[n] = 1.0;
@@ -592,40 +732,17 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 		s.free_idx[s.nfree++] = n + 1;
 	double f0;
 	trim_eval(tv, c, s.x, &f0, NULL, NULL, NULL);
-	s.fscale = (c->kind == TRIM_MAX_TILT || c->kind == TRIM_MAX_CLIMB || c->kind == TRIM_MAX_SPEED)
-			   ? 1.0 : fmax(fabs(f0), 1.0);
+	s.fscale = max_kind(c->kind) ? 1.0 : fmax(fabs(f0), 1.0);
 	/* bounds (scaled), from the bus sagging under the current solution */
 	double y[XMAX], lb[XMAX], ub[XMAX], y_init[XMAX];
 	for (int k = 0; k < s.nfree; k++)
 		y[k] = s.x[s.free_idx[k]] / s.scale[s.free_idx[k]];
 	memcpy(y_init, y, sizeof y);
-	double v_bus = tv->v_oc - tv->pack_r_ohm * (f0 / tv->v_oc);
-	struct loads L;
+	double v_bus = o->x0 ? o->v_bus0 : tv->v_oc - tv->pack_r_ohm * (f0 / tv->v_oc);
 	out->algorithm = "SLSQP";
 	bool ok = false;
 	for (int outer = 0; outer < 40; outer++) {
-		rotor_loads(tv, c, s.x, &L);
-		double last_vax = NAN, last_wmax = 0;
-		for (int k = 0; k < s.nfree; k++) {
-			int i = s.free_idx[k];
-			if (i < n) {
-				/* rotors in the same inflow share one bound */
-				if (L.vax[i] != last_vax) {
-					last_vax = L.vax[i];
-					last_wmax = omega_max(tv, v_bus, L.vax[i]);
-				}
-				out->omega_max[i] = last_wmax;
-				lb[k] = 0;
-				ub[k] = out->omega_max[i] / s.scale[i];
-			} else if (i == n) {
-				lb[k] = c->kind == TRIM_MAX_TILT ? 0 : -M_PI / 6;
-				ub[k] = TRIM_TILT_BOUND_DEG * M_PI / 180.0;
-			} else {
-				lb[k] = 0;
-				ub[k] = proptab_v_max(tv->tab) / s.scale[i];
-			}
-			y[k] = fmin(ub[k], fmax(lb[k], y[k]));
-		}
+		set_bounds(&s, v_bus, y, lb, ub, out->omega_max);
 		run(&s, NLOPT_LD_SLSQP, y, lb, ub);
 		expand(&s, y);
 		fill_result(tv, c, s.x, out);
@@ -668,40 +785,8 @@ static enum rs_status solve_direct(const struct trim_vehicle *tv, const struct t
 	}
 	out->evaluations = s.evals;
 	out->trimmed = ok;
-	if (!ok) {
-		/* say why: not enough thrust, or which balance is left open */
-		double tmax = 0;
-		for (int i = 0; i < n; i++)
-			if (c->failed_rotor != i + 1) {
-				struct proptab_out po;
-				proptab_eval(tv->tab, omega_max(tv, v_bus, 0), 0, &po);
-				tmax += po.thrust_N;
-			}
-		/* the speeds that come closest to a balance, to say what is left open */
-		double yc[XMAX];
-		for (int k = 0; k < s.nfree; k++)
-			yc[k] = fmin(ub[k], fmax(lb[k], y_init[k]));
-		closest_balance(&s, yc, lb, ub);
-		expand(&s, yc);
-		fill_result(tv, c, s.x, out);
-		double r[ROWS_MAX];
-		trim_eval(tv, c, s.x, NULL, NULL, r, NULL);
-		int worst = 0;
-		for (int j = 1; j < s.m; j++)
-			if (fabs(r[j]) / s.rscale[j] > fabs(r[worst]) / s.rscale[worst])
-				worst = j;
-		if (out->v_bus <= 0)
-			snprintf(out->reason, sizeof out->reason, "the battery cannot deliver the power (%.0f W)",
-				 out->electric_power_w);
-		else if (tmax < W && c->kind != TRIM_FORWARD)
-			snprintf(out->reason, sizeof out->reason,
-				 "not enough thrust: %.3g N at full speed on the working rotors for %.3g N of weight",
-				 tmax, W);
-		else
-			snprintf(out->reason, sizeof out->reason,
-				 "no balance within the rotors' speed ranges: the %s is left at %.3g %s",
-				 row_name(rows[worst]), r[worst], rows[worst] <= ROW_FZ ? "N" : "N m");
-	}
+	if (!ok && explain)
+		explain_failure(&s, rows, v_bus, y_init, lb, ub, out);
 	return RS_OK;
 }
 
@@ -718,6 +803,44 @@ static double case_value(const struct trim_case *c, const struct trim_result *r)
 	return c->kind == TRIM_MAX_TILT ? r->tilt_deg : c->kind == TRIM_MAX_CLIMB ? r->climb_mps : r->speed_mps;
 }
 
+/* The least-power trim of the fixed-value case f at the maximum that
+ * found: from the case's own start point (as a probe: without the fallback;
+ * when it trims, the full solve would give the very same result), then
+ * warm-started from the direct maximum at (which satisfies f's balance to the
+ * residual tolerance, on its speed bounds; its result counts only if it
+ * draws less power than at), and only then the full solve with the COBYLA
+ * fallback from the start point. r gets the result; not trimmed: keep at. */
+static enum rs_status least_power_at(const struct trim_vehicle *tv, const struct trim_case *f,
+				     const struct trim_result *at, struct trim_result *r, int *evals,
+				     struct rs_error *err)
+{
+	enum rs_status st;
+	if ((st = solve_direct(tv, f, &PROBE, r, err)) != RS_OK)
+		return st;
+	*evals += r->evaluations;
+	if (r->trimmed || !at->trimmed)
+		return RS_OK;
+	double x0[XMAX];
+	int n = tv->v->n;
+	for (int i = 0; i < n; i++)
+		x0[i] = at->omega[i];
+	x0[n] = at->tilt_deg * M_PI / 180.0;
+	x0[n + 1] = f->kind == TRIM_CLIMB ? at->climb_mps : at->speed_mps;
+	struct solve_opts warm = {false, false, x0, at->v_bus};
+	if ((st = solve_direct(tv, f, &warm, r, err)) != RS_OK)
+		return st;
+	*evals += r->evaluations;
+	if (r->trimmed) {
+		/* SLSQP may end elsewhere at more power: at is a trim of f too */
+		r->trimmed = r->electric_power_w < at->electric_power_w;
+		return RS_OK;
+	}
+	if ((st = solve_direct(tv, f, &VERDICT, r, err)) != RS_OK)
+		return st;
+	*evals += r->evaluations;
+	return RS_OK;
+}
+
 /* A "max" case: SLSQP on the value directly; its answer is then checked by
  * trying the fixed-value case a little beyond it (bisection upward if that
  * still trims, or from zero if SLSQP found nothing), and finally re-solved
@@ -729,7 +852,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 	enum rs_status st;
 	struct trim_case f;
 	struct trim_result r;
-	if ((st = solve_direct(tv, c, false, out, err)) != RS_OK)
+	if ((st = solve_direct(tv, c, &NO_FALLBACK, out, err)) != RS_OK)
 		return st;
 	int evals = out->evaluations;
 	double hi = c->kind == TRIM_MAX_TILT ? TRIM_TILT_BOUND_DEG : proptab_v_max(tv->tab), lo;
@@ -737,7 +860,7 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 		lo = case_value(c, out);
 	} else {
 		fixed_case(c, 0, &f);
-		if ((st = solve_direct(tv, &f, true, &r, err)) != RS_OK)
+		if ((st = solve_direct(tv, &f, &FULL, &r, err)) != RS_OK)
 			return st;
 		evals += r.evaluations;
 		if (!r.trimmed) { /* not even the level, static case */
@@ -749,30 +872,36 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 		}
 		lo = 0;
 	}
+	/* r holds the solve at lo when one of the probes trimmed there */
+	bool lo_trimmed = false;
 	double probe = fmin(hi, lo + fmax(1e-4 * lo, 1e-4));
 	fixed_case(c, probe, &f);
-	if ((st = solve_direct(tv, &f, false, &r, err)) != RS_OK)
+	if ((st = solve_direct(tv, &f, &PROBE, &r, err)) != RS_OK)
 		return st;
 	evals += r.evaluations;
 	if (r.trimmed) {
 		lo = probe;
+		lo_trimmed = true;
+		struct trim_result r_lo = r;
 		for (int it = 0; it < 50 && hi - lo > 1e-6 * (1 + hi); it++) {
 			double mid = 0.5 * (lo + hi);
 			fixed_case(c, mid, &f);
-			if ((st = solve_direct(tv, &f, false, &r, err)) != RS_OK)
+			if ((st = solve_direct(tv, &f, &PROBE, &r, err)) != RS_OK)
 				return st;
 			evals += r.evaluations;
-			if (r.trimmed)
+			if (r.trimmed) {
 				lo = mid;
-			else
+				r_lo = r;
+			} else {
 				hi = mid;
+			}
 		}
+		r = r_lo;
 	}
 	fixed_case(c, lo, &f);
-	if ((st = solve_direct(tv, &f, true, &r, err)) != RS_OK)
+	if (!lo_trimmed && (st = least_power_at(tv, &f, out, &r, &evals, err)) != RS_OK)
 		return st;
-	evals += r.evaluations;
-	if (r.trimmed)
+	if (lo_trimmed || r.trimmed)
 		*out = r;
 	snprintf(out->name, sizeof out->name, "%s", c->name);
 	out->kind = c->kind;
@@ -783,9 +912,9 @@ static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim
 enum rs_status trim_solve(const struct trim_vehicle *tv, const struct trim_case *c,
 			  struct trim_result *out, struct rs_error *err)
 {
-	if (c->kind == TRIM_MAX_TILT || c->kind == TRIM_MAX_CLIMB || c->kind == TRIM_MAX_SPEED)
+	if (max_kind(c->kind))
 		return solve_max(tv, c, out, err);
-	return solve_direct(tv, c, true, out, err);
+	return solve_direct(tv, c, &FULL, out, err);
 }
 
 enum rs_status trim_case_parse(const char *s, struct trim_case *c, double cg_m[2], bool *has_cg,
