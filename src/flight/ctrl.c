@@ -18,6 +18,7 @@
 #include "battery.h"
 #include "drive.h"
 #include "motor.h"
+#include "root.h"
 
 #define CTRL_TILT_LIMIT_RAD (35.0 * M_PI / 180.0) /* upper limit on the commanded tilt */
 #define CTRL_TILT_MIN_RAD (5.0 * M_PI / 180.0)    /* lower limit when thrust is short */
@@ -159,23 +160,52 @@ static double state_v_oc(const struct ctrl *c, const double *x)
 	return battery_pack_ocv(pk, soc);
 }
 
+struct full_throttle {
+	const struct dyn_model *m;
+	double v_bus, limit_a;
+};
+
+/* The larger relative excess of throttle over 1 and of motor current over
+ * the limit at static speed omega: negative where omega is reachable, and
+ * increasing in omega (both conditions are monotone). */
+static double full_throttle_excess(double omega, void *ctx)
+{
+	const struct full_throttle *f = ctx;
+	double I, t = rotor_throttle(f->m, omega, 0, f->v_bus, &I);
+	return isfinite(f->limit_a) ? fmax(t - 1, (I - f->limit_a) / f->limit_a) : t - 1;
+}
+
+#define FULL_THROTTLE_RTOL 1e-14   /* on omega: the bisection it replaced stopped at 1e-15 of the range */
+#define FULL_THROTTLE_WARM 1e-3    /* half-width of the warm-start bracket, relative */
+
 /* The highest speed a rotor reaches statically: full throttle on v_bus,
  * capped where the motor current reaches the model's limit (the trim's
- * bound, trim.h). Bisection: both conditions are monotone in omega. */
-static double omega_full_throttle(const struct dyn_model *m, double v_bus)
+ * bound, trim.h). Brent's method on full_throttle_excess, bracketed within
+ * FULL_THROTTLE_WARM of guess (the last step's answer: the bus moves little
+ * in one period) when that brackets it, else over the whole table. */
+static double omega_full_throttle(const struct dyn_model *m, double v_bus, double guess)
 {
-	double lo = 0, hi = 1.2 * proptab_omega_max(m->tab), I;
-	double limit = m->current_limit_a > 0 ? m->current_limit_a : (double)INFINITY;
-	if (rotor_throttle(m, hi, 0, v_bus, &I) <= 1 && !(I > limit))
-		return hi;
-	for (int it = 0; it < 50; it++) {
-		double mid = 0.5 * (lo + hi);
-		if (rotor_throttle(m, mid, 0, v_bus, &I) < 1 && !(I > limit))
-			lo = mid;
-		else
-			hi = mid;
+	struct full_throttle f = {m, v_bus, m->current_limit_a > 0 ? m->current_limit_a : (double)INFINITY};
+	double top = 1.2 * proptab_omega_max(m->tab), lo = 0, hi = top, flo = 0, fhi = 0;
+	bool warm = false;
+	if (guess > 0 && guess < top) {
+		lo = (1 - FULL_THROTTLE_WARM) * guess;
+		hi = fmin((1 + FULL_THROTTLE_WARM) * guess, top);
+		flo = full_throttle_excess(lo, &f);
+		fhi = flo < 0 ? full_throttle_excess(hi, &f) : -1;
+		warm = flo < 0 && fhi >= 0;
 	}
-	return 0.5 * (lo + hi);
+	if (!warm) {
+		lo = 0;
+		hi = top;
+		if ((fhi = full_throttle_excess(hi, &f)) <= 0)
+			return hi;
+		if ((flo = full_throttle_excess(lo, &f)) >= 0)
+			return lo;
+	}
+	double w = hi;
+	root_brent(full_throttle_excess, &f, lo, hi, flo, fhi, 0, FULL_THROTTLE_RTOL, 200, &w);
+	return w;
 }
 
 double ctrl_rotor_tau(const struct dyn_model *m, double omega)
@@ -204,7 +234,9 @@ double ctrl_throttle_ff(const struct ctrl *c, double omega, double v_axial, doub
 	return d.throttle;
 }
 
-double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axial)
+/* ctrl_omega_for_thrust, Newton started from guess (the last command) when
+ * it lies inside the bracket. */
+static double omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axial, double guess)
 {
 	if (!(thrust_N > 0))
 		return 0;
@@ -215,7 +247,7 @@ double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axi
 	if (po.thrust_N < thrust_N) /* beyond the table: linear continuation */
 		return po.dT_domega > 0 ? hi + (thrust_N - po.thrust_N) / po.dT_domega : hi;
 	/* safeguarded Newton: T(Omega) increases with Omega */
-	double w = 0.5 * hi;
+	double w = guess > 0 && guess < hi ? guess : 0.5 * hi;
 	for (int it = 0; it < 60; it++) {
 		proptab_eval(t, w, v_axial, &po);
 		double f = po.thrust_N - thrust_N;
@@ -235,6 +267,11 @@ double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axi
 		w = wn;
 	}
 	return w;
+}
+
+double ctrl_omega_for_thrust(const struct ctrl *c, double thrust_N, double v_axial)
+{
+	return omega_for_thrust(c, thrust_N, v_axial, 0);
 }
 
 /* ---- gains -------------------------------------------------------------- */
@@ -390,7 +427,8 @@ void ctrl_init(struct ctrl *c, const struct dyn_model *m, const double *hover_om
 		}
 	c->power_est_w += m->avionics_w;
 	struct proptab_out po;
-	proptab_eval(m->tab, omega_full_throttle(m, c->v_bus_est), 0, &po);
+	c->omega_full_rad_s = omega_full_throttle(m, c->v_bus_est, 0);
+	proptab_eval(m->tab, c->omega_full_rad_s, 0, &po);
 	c->thrust_max_N = po.thrust_N;
 	double W = m->veh->mass_kg * m->g, Tsum = 0;
 	for (int i = 0; i < c->n; i++)
@@ -496,6 +534,80 @@ int ctrl_allocate_bounded(const struct ctrl *c, const double demand[4], const do
 
 /* ---- the step ----------------------------------------------------------- */
 
+/* The drive at speed omega against the load q on v_bus: its throttle and
+ * supply power (as ctrl_throttle_ff, with the propeller's torque given). */
+static double drive_ff(const struct dyn_model *m, double omega, double q, double v_bus, double *power_w)
+{
+	struct drive_op d;
+	*power_w = 0;
+	if (!(v_bus > 0))
+		return 1.0;
+	drive_at_torque(m->motor, &m->esc, v_bus, omega, q, &d);
+	*power_w = d.bus_power_w;
+	return d.throttle;
+}
+
+/* The highest speed below omega at which the motor current at inflow v
+ * stays within the model's limit (bisection: the current rises with speed). */
+static double omega_current_limited(const struct dyn_model *m, double omega, double v)
+{
+	double lo = 0, hi = omega, I;
+	for (int it = 0; it < 40; it++) {
+		double mid = 0.5 * (lo + hi);
+		rotor_throttle(m, mid, v, 1, &I);
+		if (I > m->current_limit_a)
+			hi = mid;
+		else
+			lo = mid;
+	}
+	return lo;
+}
+
+/* Rotor speeds and throttles for the thrusts u[n] at the axial inflows
+ * vax[n]: the speed from the propeller table's inverse (Newton from the
+ * last command), kept to the current limit at that inflow (the trim's
+ * bound); the bus under the load of all of them; the steady-state throttle
+ * on that bus plus the proportional speed correction. The motor current
+ * does not depend on the bus voltage, so one table lookup per rotor serves
+ * the limit, the power estimate and the throttle. */
+static void rotor_commands(struct ctrl *c, const double *u, const double *vax, double v_oc,
+			   const double *Om, double *throttle)
+{
+	const struct dyn_model *m = c->m;
+	double P = m->avionics_w, om_c[FRAME_MAX_ROTORS], q[FRAME_MAX_ROTORS], pw;
+	double v_est = c->v_bus_est > 0 ? c->v_bus_est : v_oc;
+	for (int i = 0; i < c->n; i++) {
+		c->last_thrust_cmd[i] = u[i];
+		om_c[i] = q[i] = 0;
+		if (c->failed[i])
+			continue;
+		om_c[i] = omega_for_thrust(c, u[i], vax[i], c->omega_cmd[i]);
+		struct proptab_out po;
+		struct drive_op d;
+		proptab_eval(m->tab, om_c[i], vax[i], &po);
+		drive_at_torque(m->motor, &m->esc, 1, om_c[i], po.torque_Nm, &d);
+		if (m->current_limit_a > 0 && d.current_a > m->current_limit_a) {
+			om_c[i] = omega_current_limited(m, om_c[i], vax[i]);
+			proptab_eval(m->tab, om_c[i], vax[i], &po);
+		}
+		q[i] = po.torque_Nm;
+		drive_ff(m, om_c[i], q[i], v_est, &pw);
+		P += pw;
+	}
+	double v_bus = c->v_bus_meas > 0 ? c->v_bus_meas : bus_voltage(v_oc, m->pack->r_ohm, P);
+	c->v_bus_est = v_bus;
+	c->power_est_w = P;
+	for (int i = 0; i < c->n; i++) {
+		c->omega_cmd[i] = om_c[i];
+		if (c->failed[i]) {
+			throttle[i] = 0;
+			continue;
+		}
+		double t = drive_ff(m, om_c[i], q[i], v_bus, &pw) + c->gains.k_omega * (om_c[i] - Om[i]);
+		throttle[i] = clampd(t, 0, 1);
+	}
+}
+
 /* Square-root attitude law (ArduPilot's sqrt_controller): K e up to
  * e_l = alpha / K^2, beyond it sqrt(2 alpha (e - e_l/2)), the rate from which
  * the deceleration alpha stops at the target; value and slope continuous
@@ -529,7 +641,8 @@ void ctrl_step(struct ctrl *c, const double *x, const struct ctrl_setpoint *sp, 
 	double v_oc = state_v_oc(c, x);
 	double v_bus_prev = c->v_bus_meas > 0 ? c->v_bus_meas : bus_voltage(v_oc, m->pack->r_ohm, c->power_est_w);
 	struct proptab_out po;
-	proptab_eval(m->tab, omega_full_throttle(m, v_bus_prev), 0, &po);
+	c->omega_full_rad_s = omega_full_throttle(m, v_bus_prev, c->omega_full_rad_s);
+	proptab_eval(m->tab, c->omega_full_rad_s, 0, &po);
 	double u_max = po.thrust_N;
 	c->thrust_max_N = u_max;
 	int nh = 0;
@@ -702,44 +815,7 @@ void ctrl_step(struct ctrl *c, const double *x, const struct ctrl_setpoint *sp, 
 		c->alloc_residual[r] = ach[r] - demand[r];
 
 	/* ---- rotor speeds and throttles ---- */
-	double P = m->avionics_w, om_c[FRAME_MAX_ROTORS];
-	for (int i = 0; i < n; i++) {
-		c->last_thrust_cmd[i] = u[i];
-		if (c->failed[i]) {
-			om_c[i] = 0;
-			continue;
-		}
-		om_c[i] = ctrl_omega_for_thrust(c, u[i], vax[i]);
-		/* keep to the current limit at this inflow (the trim's bound) */
-		double I;
-		if (m->current_limit_a > 0 && (rotor_throttle(m, om_c[i], vax[i], 1, &I), I > m->current_limit_a)) {
-			double lo = 0, hi = om_c[i];
-			for (int it = 0; it < 40; it++) {
-				double mid = 0.5 * (lo + hi);
-				rotor_throttle(m, mid, vax[i], 1, &I);
-				if (I > m->current_limit_a)
-					hi = mid;
-				else
-					lo = mid;
-			}
-			om_c[i] = lo;
-		}
-		double pw;
-		ctrl_throttle_ff(c, om_c[i], vax[i], c->v_bus_est > 0 ? c->v_bus_est : v_oc, &pw);
-		P += pw;
-	}
-	double v_bus = c->v_bus_meas > 0 ? c->v_bus_meas : bus_voltage(v_oc, m->pack->r_ohm, P);
-	c->v_bus_est = v_bus;
-	c->power_est_w = P;
-	for (int i = 0; i < n; i++) {
-		c->omega_cmd[i] = om_c[i];
-		if (c->failed[i]) {
-			throttle[i] = 0;
-			continue;
-		}
-		double t = ctrl_throttle_ff(c, om_c[i], vax[i], v_bus, NULL) + G->k_omega * (om_c[i] - Om[i]);
-		throttle[i] = clampd(t, 0, 1);
-	}
+	rotor_commands(c, u, vax, v_oc, Om, throttle);
 }
 
 int ctrl_sim_step(double t, const double *x, const struct dyn_model *m, double *throttle, void *ctx)

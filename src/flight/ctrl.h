@@ -68,6 +68,7 @@ struct ctrl {
 	double power_est_w;                       /* electric power of the last command (W) */
 	double thrust_max_N;                      /* per rotor at full throttle, last step */
 	double omega_cmd[FRAME_MAX_ROTORS];       /* rotor speed commands of the last step */
+	double omega_full_rad_s;                  /* static speed at full throttle, last step (rad/s) */
 	double att_err_rad;                       /* tilt error of the last step (rad) */
 	int alloc_stage;                          /* 1: demand met; 2: prioritised (saturated) */
 	double alloc_residual[4];                 /* achieved - demanded (Fz, Mx, My, Mz) */

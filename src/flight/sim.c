@@ -23,7 +23,6 @@
 #define ATOL_RATE_RAD_S 1e-10
 #define ATOL_ROTOR_RAD_S 1e-7
 #define ATOL_CHARGE_C 1e-6
-#define ATOL_THROTTLE 1e-6     /* ESC lag states (applied throttle, 0..1) */
 
 void sim_config_defaults(struct sim_config *c)
 {
@@ -42,6 +41,8 @@ void sim_config_defaults(struct sim_config *c)
 struct run {
 	struct dyn_model m;                /* the run's own copy (events edit it) */
 	double u[FRAME_MAX_ROTORS];        /* throttles held (zero-order hold) */
+	double lag0[FRAME_MAX_ROTORS];     /* the ESC lag states (applied throttles) at t_lag0 */
+	double t_lag0;                     /* since when u has been held (s) */
 	double ground_z;
 	char cv_msg[256];                  /* CVODE's last error message */
 };
@@ -54,21 +55,37 @@ static void err_handler(int code, const char *module, const char *function, char
 	snprintf(r->cv_msg, sizeof r->cv_msg, "%s", msg);
 }
 
+/* The full state at t from CVODE's states y[DYN_E(n)]. The ESC lag states
+ * are not integrated: under a command u held since t0 the lag
+ * dx/dt = (u - x) / tau has the exact solution
+ * x(t) = u + (x(t0) - u) exp(-(t - t0) / tau). Integrated, their
+ * derivative would jump at every controller step and hold CVODE to low
+ * orders and short steps; in closed form the jump moves to the rotor
+ * accelerations' slope. Without a lag they equal the command. */
+static void full_state(const struct run *r, double t, const double *y, double *x)
+{
+	int n = r->m.veh->n;
+	double tau = r->m.esc_tau_s, f = tau > 0 ? exp(-(t - r->t_lag0) / tau) : 0.0;
+	memcpy(x, y, (size_t)DYN_E(n) * sizeof *x);
+	for (int i = 0; i < n; i++)
+		x[DYN_E(n) + i] = r->u[i] + (r->lag0[i] - r->u[i]) * f;
+}
+
+/* A new segment from the full state x at t: the lag restarts from x's. */
+static void begin_segment(struct run *r, double t, const double *x, double *y)
+{
+	int n = r->m.veh->n;
+	memcpy(y, x, (size_t)DYN_E(n) * sizeof *y);
+	memcpy(r->lag0, x + DYN_E(n), (size_t)n * sizeof *r->lag0);
+	r->t_lag0 = t;
+}
+
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
-	(void)t;
 	struct run *r = ud;
 	int n = r->m.veh->n;
-	if (r->m.esc_tau_s > 0) {
-		dyn_rhs(&r->m, N_VGetArrayPointer(y), r->u, N_VGetArrayPointer(ydot), NULL);
-		return 0;
-	}
-	/* without an ESC lag its states are not integrated (they would only
-	 * dilute CVODE's error norm): a full-size copy for dyn_rhs */
 	double x[DYN_MAX_STATE], xd[DYN_MAX_STATE];
-	memcpy(x, N_VGetArrayPointer(y), (size_t)DYN_E(n) * sizeof *x);
-	for (int i = 0; i < n; i++)
-		x[DYN_E(n) + i] = r->u[i];
+	full_state(r, t, N_VGetArrayPointer(y), x);
 	dyn_rhs(&r->m, x, r->u, xd, NULL);
 	memcpy(N_VGetArrayPointer(ydot), xd, (size_t)DYN_E(n) * sizeof *xd);
 	return 0;
@@ -124,14 +141,13 @@ static double renormalise(double *x)
 	return fabs(nq - 1.0);
 }
 
-static int emit(const struct sim_config *c, struct run *r, double t, const double *x, int nx,
+static int emit(const struct sim_config *c, struct run *r, double t, const double *x,
 		struct sim_result *res)
 {
 	if (!c->output)
 		return 0;
 	double xd[DYN_MAX_STATE];
 	struct dyn_aux aux;
-	(void)nx;
 	dyn_rhs(&r->m, x, r->u, xd, &aux);
 	res->outputs++;
 	return c->output(t, x, r->u, &aux, &r->m, c->output_ctx);
@@ -163,6 +179,38 @@ static double next_event(const struct sim_config *c, const bool *done)
 		if (!done[j] && c->events[j].t_s < t)
 			t = c->events[j].t_s;
 	return t;
+}
+
+/* At a controller time t, on the full state x: the quaternion norm check
+ * (renormalised in place beyond SIM_QUAT_TOL) and the controller call. Sets
+ * *restart where CVODE must restart. Returns nonzero when the controller
+ * stopped the run. */
+static int ctrl_point(const struct sim_config *c, struct run *r, double t, double eps, double *x,
+		      struct sim_result *res, bool *restart)
+{
+	const double *q = x + DYN_Q;
+	double qe = fabs(sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0);
+	if (qe > res->max_quat_norm_error)
+		res->max_quat_norm_error = qe;
+	if (c->restart == SIM_RESTART_REINIT || qe > SIM_QUAT_TOL) {
+		renormalise(x);
+		*restart = true;
+	}
+	if (c->controller && t < c->t_end_s - eps) {
+		double u_old[FRAME_MAX_ROTORS];
+		memcpy(u_old, r->u, sizeof u_old);
+		res->ctrl_calls++;
+		if (c->controller(t, x, &r->m, r->u, c->ctrl_ctx))
+			return 1;
+		/* an input jump: restart, CVODE's history is of the old RHS (with an
+		 * ESC lag the applied throttles stay continuous) */
+		if (c->restart == SIM_RESTART_AUTO && r->m.esc_tau_s <= 0 &&
+		    memcmp(u_old, r->u, (size_t)r->m.veh->n * sizeof *r->u) != 0)
+			*restart = true;
+	}
+	if (c->restart == SIM_RESTART_REINIT)
+		*restart = true;
+	return 0;
 }
 
 /* Record the failing call's name and flag, then leave through cleanup. */
@@ -201,7 +249,8 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 
 	memset(res, 0, sizeof *res);
 	res->t_ground_s = (double)NAN;
-	int n = m->veh->n, nx = m->esc_tau_s > 0 ? dyn_nstate(n) : DYN_E(n);
+	/* CVODE integrates all but the ESC lag states (closed form, full_state) */
+	int n = m->veh->n, nx = DYN_E(n);
 	double Tc = c->ctrl_period_s > 0 ? c->ctrl_period_s : SIM_CTRL_PERIOD_DEFAULT_S;
 	double To = c->output_period_s;
 	double rtol = c->rtol > 0 ? c->rtol : SIM_RTOL_DEFAULT;
@@ -213,12 +262,15 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 		return rs_error_set(err, RS_EINVAL, NULL, 0, 0,
 				    "sim: bad configuration (t_end %g s, %d rotors, %d events)", c->t_end_s, n,
 				    c->n_events);
-	double eps = 1e-9 * Tc;
+	double eps = 1e-9 * Tc, xf[DYN_MAX_STATE]; /* xf: the full state at t */
 	memset(&r, 0, sizeof r);
 	r.m = *m;
 	r.ground_z = c->ground_z_m;
 	for (int i = 0; i < n; i++)
 		r.u[i] = u0 ? u0[i] : 0.0;
+	/* the ESC lag starts settled at the initial throttles */
+	memcpy(xf, x0, (size_t)nx * sizeof *xf);
+	memcpy(xf + nx, r.u, (size_t)n * sizeof *xf);
 
 	CV_CALL("SUNContext_Create", SUNContext_Create(NULL, &ctx));
 	y = N_VNew_Serial(nx, ctx);
@@ -226,28 +278,22 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 	atol = N_VNew_Serial(nx, ctx);
 	CV_MADE("N_VNew_Serial", atol);
 	double *yv = N_VGetArrayPointer(y), *av = N_VGetArrayPointer(atol);
-	memcpy(yv, x0, (size_t)nx * sizeof *yv);
-	/* the ESC lag starts settled at the initial throttles */
-	for (int i = 0; i < n && nx > DYN_E(n); i++)
-		yv[DYN_E(n) + i] = r.u[i];
 	for (int k = 0; k < nx; k++)
-		av[k] = k < DYN_V ? ATOL_POS_M : k < DYN_Q ? ATOL_VEL_MPS : k < DYN_W ? ATOL_QUAT
-			: k < DYN_R ? ATOL_RATE_RAD_S : k < DYN_R + n ? ATOL_ROTOR_RAD_S
-			: k == DYN_R + n ? ATOL_CHARGE_C : ATOL_THROTTLE;
-	for (int k = 0; k < nx; k++)
-		av[k] *= as;
+		av[k] = as * (k < DYN_V ? ATOL_POS_M : k < DYN_Q ? ATOL_VEL_MPS : k < DYN_W ? ATOL_QUAT
+			      : k < DYN_R ? ATOL_RATE_RAD_S : k < DYN_R + n ? ATOL_ROTOR_RAD_S : ATOL_CHARGE_C);
 
 	/* t = 0: events due at the start, then the first controller call */
-	apply_events(c, done, 0.0, eps, &r, yv);
-	res->max_quat_norm_error = renormalise(yv);
+	apply_events(c, done, 0.0, eps, &r, xf);
+	res->max_quat_norm_error = renormalise(xf);
 	if (c->controller) {
 		res->ctrl_calls++;
-		if (c->controller(0.0, yv, &r.m, r.u, c->ctrl_ctx)) {
+		if (c->controller(0.0, xf, &r.m, r.u, c->ctrl_ctx)) {
 			st = rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "sim: the controller stopped the run at t = 0");
 			goto cleanup;
 		}
 	}
-	if (emit(c, &r, 0.0, yv, nx, res)) {
+	begin_segment(&r, 0.0, xf, yv);
+	if (emit(c, &r, 0.0, xf, res)) {
 		st = rs_error_set(err, RS_EIO, NULL, 0, 0, "sim: the output callback failed at t = 0");
 		goto cleanup;
 	}
@@ -295,7 +341,8 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 				stop = true;
 				break;
 			}
-			if (emit(c, &r, tret, yv, nx, res)) {
+			full_state(&r, t, yv, xf);
+			if (emit(c, &r, tret, xf, res)) {
 				st = rs_error_set(err, RS_EIO, NULL, 0, 0, "sim: the output callback failed at t = %g s", t);
 				goto cleanup;
 			}
@@ -310,42 +357,25 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 		if (flag == CV_ROOT_RETURN)
 			break;
 		t = t_seg;
-		bool restart = apply_events(c, done, t, eps, &r, yv) > 0;
+		full_state(&r, t, yv, xf);
+		bool restart = apply_events(c, done, t, eps, &r, xf) > 0;
 		if (fabs(t - t_ctrl) <= eps) {
 			k_ctrl++;
-			double qe = fabs(sqrt(yv[DYN_Q] * yv[DYN_Q] + yv[DYN_Q + 1] * yv[DYN_Q + 1] +
-					      yv[DYN_Q + 2] * yv[DYN_Q + 2] + yv[DYN_Q + 3] * yv[DYN_Q + 3]) - 1.0);
-			if (qe > res->max_quat_norm_error)
-				res->max_quat_norm_error = qe;
-			if (c->restart == SIM_RESTART_REINIT || qe > SIM_QUAT_TOL) {
-				renormalise(yv);
-				restart = true;
+			if (ctrl_point(c, &r, t, eps, xf, res, &restart)) {
+				st = rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "sim: the controller stopped the run at t = %g s", t);
+				goto cleanup;
 			}
-			if (c->controller && t < c->t_end_s - eps) {
-				double u_old[FRAME_MAX_ROTORS];
-				memcpy(u_old, r.u, sizeof u_old);
-				res->ctrl_calls++;
-				if (c->controller(t, yv, &r.m, r.u, c->ctrl_ctx)) {
-					st = rs_error_set(err, RS_ESOLVE, NULL, 0, 0,
-							  "sim: the controller stopped the run at t = %g s", t);
-					goto cleanup;
-				}
-				/* an input jump: restart, CVODE's history is of the old RHS */
-				if (c->restart == SIM_RESTART_AUTO && r.m.esc_tau_s <= 0 &&
-				    memcmp(u_old, r.u, (size_t)n * sizeof *r.u) != 0)
-					restart = true;
-			}
-			if (c->restart == SIM_RESTART_REINIT)
-				restart = true;
 		}
+		if (restart && t < c->t_end_s - eps)
+			renormalise(xf);
+		begin_segment(&r, t, xf, yv);
 		if (restart && t < c->t_end_s - eps) {
-			renormalise(yv);
 			collect(mem, bdf, res);
 			res->reinits++;
 			CV_CALL("CVodeReInit", CVodeReInit(mem, t, y));
 		}
 		if (To > 0 && fabs((double)k_out * To - t) <= eps) {
-			if (emit(c, &r, t, yv, nx, res)) {
+			if (emit(c, &r, t, xf, res)) {
 				st = rs_error_set(err, RS_EIO, NULL, 0, 0, "sim: the output callback failed at t = %g s", t);
 				goto cleanup;
 			}
@@ -358,9 +388,10 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 		res->ground_contact = true;
 		res->t_ground_s = t;
 	}
+	full_state(&r, t, yv, xf);
 	/* the last row: the end, or the contact (unless it was just written) */
 	if (To <= 0 || res->ground_contact || fabs((double)(k_out - 1) * To - t) > eps)
-		if (emit(c, &r, t, yv, nx, res)) {
+		if (emit(c, &r, t, xf, res)) {
 			st = rs_error_set(err, RS_EIO, NULL, 0, 0, "sim: the output callback failed at t = %g s", t);
 			goto cleanup;
 		}
@@ -370,7 +401,7 @@ cleanup:
 		collect(mem, bdf, res);
 	res->t_end_s = t;
 	if (y)
-		memcpy(res->x, N_VGetArrayPointer(y), (size_t)nx * sizeof *res->x);
+		full_state(&r, t, N_VGetArrayPointer(y), res->x);
 	memcpy(res->throttle, r.u, (size_t)n * sizeof *res->throttle);
 	CVodeFree(&mem);
 	if (NLS)
