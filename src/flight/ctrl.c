@@ -243,13 +243,21 @@ static double omega_for_thrust(const struct ctrl *c, double thrust_N, double v_a
 	const struct proptab *t = c->m->tab;
 	double lo = 0, hi = 1.5 * proptab_omega_max(t);
 	struct proptab_out po;
-	proptab_eval(t, hi, v_axial, &po);
-	if (po.thrust_N < thrust_N) /* beyond the table: linear continuation */
-		return po.dT_domega > 0 ? hi + (thrust_N - po.thrust_N) / po.dT_domega : hi;
+	bool warm = guess > 0 && guess < hi;
+	if (warm) /* T increases with Omega: at least the thrust at guess, then within the bracket */
+		proptab_eval(t, guess, v_axial, &po);
+	if (!warm || po.thrust_N < thrust_N) {
+		proptab_eval(t, hi, v_axial, &po);
+		if (po.thrust_N < thrust_N) /* beyond the table: linear continuation */
+			return po.dT_domega > 0 ? hi + (thrust_N - po.thrust_N) / po.dT_domega : hi;
+		if (warm)
+			proptab_eval(t, guess, v_axial, &po);
+	}
 	/* safeguarded Newton: T(Omega) increases with Omega */
-	double w = guess > 0 && guess < hi ? guess : 0.5 * hi;
+	double w = warm ? guess : 0.5 * hi;
 	for (int it = 0; it < 60; it++) {
-		proptab_eval(t, w, v_axial, &po);
+		if (it > 0 || !warm)
+			proptab_eval(t, w, v_axial, &po);
 		double f = po.thrust_N - thrust_N;
 		if (f < 0)
 			lo = w;

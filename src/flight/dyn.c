@@ -258,10 +258,7 @@ void dyn_rhs(const struct dyn_model *m, const double *x, const double *throttle,
 					double root = sqrt(0.25 * Vu * Vu + fmax(T[u], 0) / (2 * m->rho * area));
 					vin += -0.5 * Vu + root;
 				}
-				struct proptab_out po;
-				proptab_eval(m->tab, x[DYN_R + i], vin, &po);
-				T[i] = po.thrust_N;
-				Qp[i] = po.torque_Nm;
+				proptab_loads(m->tab, x[DYN_R + i], vin, &T[i], &Qp[i]);
 			}
 		}
 	} else {

@@ -182,17 +182,17 @@ static double next_event(const struct sim_config *c, const bool *done)
 }
 
 /* At a controller time t, on the full state x: the quaternion norm check
- * (renormalised in place beyond SIM_QUAT_TOL) and the controller call. Sets
+ * (renormalised in place beyond qtol) and the controller call. Sets
  * *restart where CVODE must restart. Returns nonzero when the controller
  * stopped the run. */
-static int ctrl_point(const struct sim_config *c, struct run *r, double t, double eps, double *x,
-		      struct sim_result *res, bool *restart)
+static int ctrl_point(const struct sim_config *c, struct run *r, double t, double eps, double qtol,
+		      double *x, struct sim_result *res, bool *restart)
 {
 	const double *q = x + DYN_Q;
 	double qe = fabs(sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0);
 	if (qe > res->max_quat_norm_error)
 		res->max_quat_norm_error = qe;
-	if (c->restart == SIM_RESTART_REINIT || qe > SIM_QUAT_TOL) {
+	if (c->restart == SIM_RESTART_REINIT || qe > qtol) {
 		renormalise(x);
 		*restart = true;
 	}
@@ -254,6 +254,10 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 	double Tc = c->ctrl_period_s > 0 ? c->ctrl_period_s : SIM_CTRL_PERIOD_DEFAULT_S;
 	double To = c->output_period_s;
 	double rtol = c->rtol > 0 ? c->rtol : SIM_RTOL_DEFAULT;
+	/* the norm error of q is an integration error: below rtol (the error
+	 * control's bound on a unit quaternion's components) a renormalisation
+	 * would only cost a restart at order 1 */
+	double qtol = fmax(SIM_QUAT_TOL, rtol);
 	double as = c->atol_scale > 0 ? c->atol_scale : 1.0;
 	long maxsteps = c->max_steps_per_period > 0 ? c->max_steps_per_period : 50000;
 	bool bdf = c->method == SIM_BDF;
@@ -361,7 +365,7 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 		bool restart = apply_events(c, done, t, eps, &r, xf) > 0;
 		if (fabs(t - t_ctrl) <= eps) {
 			k_ctrl++;
-			if (ctrl_point(c, &r, t, eps, xf, res, &restart)) {
+			if (ctrl_point(c, &r, t, eps, qtol, xf, res, &restart)) {
 				st = rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "sim: the controller stopped the run at t = %g s", t);
 				goto cleanup;
 			}

@@ -159,6 +159,54 @@ static void interp2(const struct proptab *t, double omega, double v, double f[2]
 	}
 }
 
+/* interp2's values alone, computed in the same order (the same bits). */
+static void interp2_values(const struct proptab *t, double omega, double v, double f[2])
+{
+	double xw = omega / t->dw, xv = t->nv > 1 ? v / t->dv : 0;
+	int iw = (int)floor(xw), iv = (int)floor(xv);
+	if (iw > PROPTAB_NW - 2)
+		iw = PROPTAB_NW - 2;
+	if (iw < 0)
+		iw = 0;
+	if (iv > t->nv - 2)
+		iv = t->nv > 1 ? t->nv - 2 : 0;
+	if (iv < 0)
+		iv = 0;
+	double sw = xw - iw, sv = xv - iv;
+	double ww[4], dww[4], wv[4] = {0, 1, 0, 0}, dwv[4];
+	keys(sw, ww, dww);
+	if (t->nv > 1)
+		keys(sv, wv, dwv);
+	f[0] = f[1] = 0;
+	for (int j = 0; j < 4; j++) {
+		if (wv[j] == 0)
+			continue;
+		double row[2] = {0, 0};
+		for (int k = 0; k < 4; k++) {
+			row[0] += ww[k] * t->gct[iv + j][iw + k];
+			row[1] += ww[k] * t->gcp[iv + j][iw + k];
+		}
+		f[0] += wv[j] * row[0];
+		f[1] += wv[j] * row[1];
+	}
+}
+
+void proptab_loads(const struct proptab *t, double omega, double v, double *thrust_N, double *torque_Nm)
+{
+	if (omega < 0)
+		omega = 0;
+	if (v < 0)
+		v = 0;
+	if (v > t->v_max)
+		v = t->v_max;
+	double f[2];
+	interp2_values(t, omega > t->omega_max ? t->omega_max : omega, v, f);
+	double n = omega / (2 * M_PI);
+	double D2 = t->D * t->D, D4 = D2 * D2, kT = t->rho * D4, kQ = t->rho * D4 * t->D / (2 * M_PI);
+	*thrust_N = f[0] * kT * n * n;
+	*torque_Nm = f[1] * kQ * n * n;
+}
+
 void proptab_eval(const struct proptab *t, double omega, double v, struct proptab_out *out)
 {
 	bool clamped_v = v < 0 || v > t->v_max;

@@ -38,6 +38,10 @@ struct proptab_out {
 /* Loads at omega (clamped to [0, omega_max]) and axial inflow v (clamped to
  * [0, v_max]); beyond the grid the values continue linearly in omega. */
 void proptab_eval(const struct proptab *t, double omega, double v, struct proptab_out *out);
+/* The loads of proptab_eval alone (the same values, without the
+ * derivatives: for the equations of motion). */
+void proptab_loads(const struct proptab *t, double omega, double v, double *thrust_N, double *torque_Nm);
+
 double proptab_omega_max(const struct proptab *t);
 double proptab_v_max(const struct proptab *t);
 
