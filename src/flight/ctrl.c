@@ -17,6 +17,7 @@
 #include "alloc.h"
 #include "battery.h"
 #include "drive.h"
+#include "esc.h"
 #include "motor.h"
 #include "root.h"
 
@@ -542,19 +543,6 @@ int ctrl_allocate_bounded(const struct ctrl *c, const double demand[4], const do
 
 /* ---- the step ----------------------------------------------------------- */
 
-/* The drive at speed omega against the load q on v_bus: its throttle and
- * supply power (as ctrl_throttle_ff, with the propeller's torque given). */
-static double drive_ff(const struct dyn_model *m, double omega, double q, double v_bus, double *power_w)
-{
-	struct drive_op d;
-	*power_w = 0;
-	if (!(v_bus > 0))
-		return 1.0;
-	drive_at_torque(m->motor, &m->esc, v_bus, omega, q, &d);
-	*power_w = d.bus_power_w;
-	return d.throttle;
-}
-
 /* The highest speed below omega at which the motor current at inflow v
  * stays within the model's limit (bisection: the current rises with speed). */
 static double omega_current_limited(const struct dyn_model *m, double omega, double v)
@@ -575,32 +563,32 @@ static double omega_current_limited(const struct dyn_model *m, double omega, dou
  * vax[n]: the speed from the propeller table's inverse (Newton from the
  * last command), kept to the current limit at that inflow (the trim's
  * bound); the bus under the load of all of them; the steady-state throttle
- * on that bus plus the proportional speed correction. The motor current
- * does not depend on the bus voltage, so one table lookup per rotor serves
- * the limit, the power estimate and the throttle. */
+ * on that bus plus the proportional speed correction. The motor's current
+ * and voltage do not depend on the bus voltage (drive.h), so one drive
+ * state per rotor serves the limit, the power estimate and the throttle
+ * (the values of ctrl_throttle_ff, bit for bit). */
 static void rotor_commands(struct ctrl *c, const double *u, const double *vax, double v_oc,
 			   const double *Om, double *throttle)
 {
 	const struct dyn_model *m = c->m;
-	double P = m->avionics_w, om_c[FRAME_MAX_ROTORS], q[FRAME_MAX_ROTORS], pw;
+	double P = m->avionics_w, om_c[FRAME_MAX_ROTORS];
 	double v_est = c->v_bus_est > 0 ? c->v_bus_est : v_oc;
+	struct drive_op d[FRAME_MAX_ROTORS];
 	for (int i = 0; i < c->n; i++) {
 		c->last_thrust_cmd[i] = u[i];
-		om_c[i] = q[i] = 0;
+		om_c[i] = 0;
 		if (c->failed[i])
 			continue;
 		om_c[i] = omega_for_thrust(c, u[i], vax[i], c->omega_cmd[i]);
 		struct proptab_out po;
-		struct drive_op d;
 		proptab_eval(m->tab, om_c[i], vax[i], &po);
-		drive_at_torque(m->motor, &m->esc, 1, om_c[i], po.torque_Nm, &d);
-		if (m->current_limit_a > 0 && d.current_a > m->current_limit_a) {
+		drive_at_torque(m->motor, &m->esc, v_est, om_c[i], po.torque_Nm, &d[i]);
+		if (m->current_limit_a > 0 && d[i].current_a > m->current_limit_a) {
 			om_c[i] = omega_current_limited(m, om_c[i], vax[i]);
 			proptab_eval(m->tab, om_c[i], vax[i], &po);
+			drive_at_torque(m->motor, &m->esc, v_est, om_c[i], po.torque_Nm, &d[i]);
 		}
-		q[i] = po.torque_Nm;
-		drive_ff(m, om_c[i], q[i], v_est, &pw);
-		P += pw;
+		P += v_est > 0 ? d[i].bus_power_w : 0.0;
 	}
 	double v_bus = c->v_bus_meas > 0 ? c->v_bus_meas : bus_voltage(v_oc, m->pack->r_ohm, P);
 	c->v_bus_est = v_bus;
@@ -611,8 +599,8 @@ static void rotor_commands(struct ctrl *c, const double *u, const double *vax, d
 			throttle[i] = 0;
 			continue;
 		}
-		double t = drive_ff(m, om_c[i], q[i], v_bus, &pw) + c->gains.k_omega * (om_c[i] - Om[i]);
-		throttle[i] = clampd(t, 0, 1);
+		double ff = v_bus > 0 ? esc_throttle(&m->esc, v_bus, d[i].motor_voltage_v, d[i].current_a) : 1.0;
+		throttle[i] = clampd(ff + c->gains.k_omega * (om_c[i] - Om[i]), 0, 1);
 	}
 }
 

@@ -14,6 +14,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "simvec_impl.h"
+
 #define RAD2DEG (180.0 / M_PI)
 
 /* per-component absolute tolerances (sim.h) */
@@ -279,8 +281,10 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 	CV_CALL("SUNContext_Create", SUNContext_Create(NULL, &ctx));
 	y = N_VNew_Serial(nx, ctx);
 	CV_MADE("N_VNew_Serial", y);
+	simvec_install(y); /* CVODE's vectors are clones of y */
 	atol = N_VNew_Serial(nx, ctx);
 	CV_MADE("N_VNew_Serial", atol);
+	simvec_install(atol);
 	double *yv = N_VGetArrayPointer(y), *av = N_VGetArrayPointer(atol);
 	for (int k = 0; k < nx; k++)
 		av[k] = as * (k < DYN_V ? ATOL_POS_M : k < DYN_Q ? ATOL_VEL_MPS : k < DYN_W ? ATOL_QUAT
