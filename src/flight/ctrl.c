@@ -242,31 +242,30 @@ static double omega_for_thrust(const struct ctrl *c, double thrust_N, double v_a
 	if (!(thrust_N > 0))
 		return 0;
 	const struct proptab *t = c->m->tab;
-	double lo = 0, hi = 1.5 * proptab_omega_max(t);
-	struct proptab_out po;
+	double lo = 0, hi = 1.5 * proptab_omega_max(t), T = 0, dT = 0;
 	bool warm = guess > 0 && guess < hi;
 	if (warm) /* T increases with Omega: at least the thrust at guess, then within the bracket */
-		proptab_eval(t, guess, v_axial, &po);
-	if (!warm || po.thrust_N < thrust_N) {
-		proptab_eval(t, hi, v_axial, &po);
-		if (po.thrust_N < thrust_N) /* beyond the table: linear continuation */
-			return po.dT_domega > 0 ? hi + (thrust_N - po.thrust_N) / po.dT_domega : hi;
+		proptab_thrust(t, guess, v_axial, &T, &dT);
+	if (!warm || T < thrust_N) {
+		proptab_thrust(t, hi, v_axial, &T, &dT);
+		if (T < thrust_N) /* beyond the table: linear continuation */
+			return dT > 0 ? hi + (thrust_N - T) / dT : hi;
 		if (warm)
-			proptab_eval(t, guess, v_axial, &po);
+			proptab_thrust(t, guess, v_axial, &T, &dT);
 	}
 	/* safeguarded Newton: T(Omega) increases with Omega */
 	double w = warm ? guess : 0.5 * hi;
 	for (int it = 0; it < 60; it++) {
 		if (it > 0 || !warm)
-			proptab_eval(t, w, v_axial, &po);
-		double f = po.thrust_N - thrust_N;
+			proptab_thrust(t, w, v_axial, &T, &dT);
+		double f = T - thrust_N;
 		if (f < 0)
 			lo = w;
 		else
 			hi = w;
 		if (fabs(f) <= 1e-12 * thrust_N)
 			break;
-		double wn = po.dT_domega > 0 ? w - f / po.dT_domega : 0.5 * (lo + hi);
+		double wn = dT > 0 ? w - f / dT : 0.5 * (lo + hi);
 		if (!(wn > lo && wn < hi))
 			wn = 0.5 * (lo + hi);
 		if (fabs(wn - w) <= 1e-12 * (1 + w)) {

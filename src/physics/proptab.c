@@ -159,8 +159,9 @@ static void interp2(const struct proptab *t, double omega, double v, double f[2]
 	}
 }
 
-/* interp2's values alone, computed in the same order (the same bits). */
-static void interp2_values(const struct proptab *t, double omega, double v, double f[2])
+/* The cell and the weights of interp2 (ww, dww along omega, wv along v). */
+static void interp2_cell(const struct proptab *t, double omega, double v, int *iw_out, int *iv_out,
+			 double ww[4], double dww[4], double wv[4])
 {
 	double xw = omega / t->dw, xv = t->nv > 1 ? v / t->dv : 0;
 	int iw = (int)floor(xw), iv = (int)floor(xv);
@@ -172,11 +173,53 @@ static void interp2_values(const struct proptab *t, double omega, double v, doub
 		iv = t->nv > 1 ? t->nv - 2 : 0;
 	if (iv < 0)
 		iv = 0;
-	double sw = xw - iw, sv = xv - iv;
-	double ww[4], dww[4], wv[4] = {0, 1, 0, 0}, dwv[4];
-	keys(sw, ww, dww);
+	double dwv[4];
+	keys(xw - iw, ww, dww);
+	wv[0] = wv[2] = wv[3] = 0, wv[1] = 1;
 	if (t->nv > 1)
-		keys(sv, wv, dwv);
+		keys(xv - iv, wv, dwv);
+	*iw_out = iw;
+	*iv_out = iv;
+}
+
+void proptab_thrust(const struct proptab *t, double omega, double v, double *thrust_N, double *dT_domega)
+{
+	if (omega < 0)
+		omega = 0;
+	if (v < 0)
+		v = 0;
+	if (v > t->v_max)
+		v = t->v_max;
+	int iw, iv;
+	double ww[4], dww[4], wv[4], ct = 0, ctw = 0;
+	interp2_cell(t, omega > t->omega_max ? t->omega_max : omega, v, &iw, &iv, ww, dww, wv);
+	for (int j = 0; j < 4; j++) {
+		if (wv[j] == 0) /* interp2 adds nothing to the values or the omega slope then */
+			continue;
+		double row = 0, drow = 0;
+		for (int k = 0; k < 4; k++) {
+			double yc = t->gct[iv + j][iw + k];
+			row += ww[k] * yc;
+			drow += dww[k] * yc;
+		}
+		ct += wv[j] * row;
+		ctw += wv[j] * drow;
+	}
+	ctw /= t->dw;
+	if (omega > t->omega_max)
+		ctw = 0;
+	double n = omega / (2 * M_PI), dn = 1.0 / (2 * M_PI);
+	double D2 = t->D * t->D, D4 = D2 * D2, kT = t->rho * D4;
+	*thrust_N = ct * kT * n * n;
+	*dT_domega = kT * (ctw * n * n + 2 * ct * n * dn);
+}
+
+/* interp2's values alone, computed in the same order (the same bits). */
+static void interp2_values(const struct proptab *t, double omega, double v, double f[2])
+{
+	int iw, iv;
+	double ww[4], dww[4], wv[4];
+	interp2_cell(t, omega, v, &iw, &iv, ww, dww, wv);
 	f[0] = f[1] = 0;
 	for (int j = 0; j < 4; j++) {
 		if (wv[j] == 0)

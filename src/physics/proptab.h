@@ -42,6 +42,10 @@ void proptab_eval(const struct proptab *t, double omega, double v, struct propta
  * derivatives: for the equations of motion). */
 void proptab_loads(const struct proptab *t, double omega, double v, double *thrust_N, double *torque_Nm);
 
+/* The thrust and its slope in omega of proptab_eval alone (the same
+ * values: for inverting the table in omega). */
+void proptab_thrust(const struct proptab *t, double omega, double v, double *thrust_N, double *dT_domega);
+
 double proptab_omega_max(const struct proptab *t);
 double proptab_v_max(const struct proptab *t);
 
