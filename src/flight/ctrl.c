@@ -137,10 +137,10 @@ static double motor_r(const struct dyn_model *m)
 static double rotor_throttle(const struct dyn_model *m, double omega, double v, double v_bus,
 			     double *current_a)
 {
-	struct proptab_out po;
 	struct drive_op d;
-	proptab_eval(m->tab, omega, v, &po);
-	drive_at_torque(m->motor, &m->esc, v_bus, omega, po.torque_Nm, &d);
+	double T, Q;
+	proptab_loads(m->tab, omega, v, &T, &Q);
+	drive_at_torque(m->motor, &m->esc, v_bus, omega, Q, &d);
 	if (current_a)
 		*current_a = d.current_a;
 	return d.throttle;
@@ -247,11 +247,10 @@ static double omega_for_thrust(const struct ctrl *c, double thrust_N, double v_a
 	if (warm) /* T increases with Omega: at least the thrust at guess, then within the bracket */
 		proptab_thrust(t, guess, v_axial, &T, &dT);
 	if (!warm || T < thrust_N) {
-		proptab_thrust(t, hi, v_axial, &T, &dT);
-		if (T < thrust_N) /* beyond the table: linear continuation */
-			return dT > 0 ? hi + (thrust_N - T) / dT : hi;
-		if (warm)
-			proptab_thrust(t, guess, v_axial, &T, &dT);
+		double Th, dTh;
+		proptab_thrust(t, hi, v_axial, &Th, &dTh);
+		if (Th < thrust_N) /* beyond the table: linear continuation */
+			return dTh > 0 ? hi + (thrust_N - Th) / dTh : hi;
 	}
 	/* safeguarded Newton: T(Omega) increases with Omega */
 	double w = warm ? guess : 0.5 * hi;
@@ -477,14 +476,14 @@ double ctrl_thrust_floor(const struct ctrl *c, double omega, double v_axial, dou
 	const struct dyn_model *m = c->m;
 	if (!(omega > 0) || !(m->rotor_inertia_kg_m2 > 0))
 		return 0;
-	struct proptab_out po;
-	proptab_eval(m->tab, omega, v_axial, &po);
-	double drag = fmax(po.torque_Nm, 0) + motor_i0(m->motor, omega) / m->motor->kv_rad_per_s_per_V;
+	double T, Q;
+	proptab_loads(m->tab, omega, v_axial, &T, &Q);
+	double drag = fmax(Q, 0) + motor_i0(m->motor, omega) / m->motor->kv_rad_per_s_per_V;
 	double om = omega - horizon_s * drag / m->rotor_inertia_kg_m2;
 	if (!(om > 0))
 		return 0;
-	proptab_eval(m->tab, om, v_axial, &po);
-	return fmax(po.thrust_N, 0);
+	proptab_loads(m->tab, om, v_axial, &T, &Q);
+	return fmax(T, 0);
 }
 
 int ctrl_allocate(const struct ctrl *c, const double demand[4], double u_max_N, double *u_N,
@@ -579,13 +578,13 @@ static void rotor_commands(struct ctrl *c, const double *u, const double *vax, d
 		if (c->failed[i])
 			continue;
 		om_c[i] = omega_for_thrust(c, u[i], vax[i], c->omega_cmd[i]);
-		struct proptab_out po;
-		proptab_eval(m->tab, om_c[i], vax[i], &po);
-		drive_at_torque(m->motor, &m->esc, v_est, om_c[i], po.torque_Nm, &d[i]);
+		double T, Q;
+		proptab_loads(m->tab, om_c[i], vax[i], &T, &Q);
+		drive_at_torque(m->motor, &m->esc, v_est, om_c[i], Q, &d[i]);
 		if (m->current_limit_a > 0 && d[i].current_a > m->current_limit_a) {
 			om_c[i] = omega_current_limited(m, om_c[i], vax[i]);
-			proptab_eval(m->tab, om_c[i], vax[i], &po);
-			drive_at_torque(m->motor, &m->esc, v_est, om_c[i], po.torque_Nm, &d[i]);
+			proptab_loads(m->tab, om_c[i], vax[i], &T, &Q);
+			drive_at_torque(m->motor, &m->esc, v_est, om_c[i], Q, &d[i]);
 		}
 		P += v_est > 0 ? d[i].bus_power_w : 0.0;
 	}
@@ -635,10 +634,9 @@ void ctrl_step(struct ctrl *c, const double *x, const struct ctrl_setpoint *sp, 
 	/* thrust bound at full throttle on the bus under the last step's load */
 	double v_oc = state_v_oc(c, x);
 	double v_bus_prev = c->v_bus_meas > 0 ? c->v_bus_meas : bus_voltage(v_oc, m->pack->r_ohm, c->power_est_w);
-	struct proptab_out po;
+	double u_max, q_full;
 	c->omega_full_rad_s = omega_full_throttle(m, v_bus_prev, c->omega_full_rad_s);
-	proptab_eval(m->tab, c->omega_full_rad_s, 0, &po);
-	double u_max = po.thrust_N;
+	proptab_loads(m->tab, c->omega_full_rad_s, 0, &u_max, &q_full);
 	c->thrust_max_N = u_max;
 	int nh = 0;
 	for (int i = 0; i < n; i++)
