@@ -208,10 +208,13 @@ void dyn_rhs(const struct dyn_model *m, const double *x, const double *throttle,
 	double vrel[3] = {v[0] - m->wind_mps[0], v[1] - m->wind_mps[1], v[2] - m->wind_mps[2]}, vrel_b[3];
 	mat_t_vec(R, vrel, vrel_b);
 
-	double T[FRAME_MAX_ROTORS] = {0}, Qp[FRAME_MAX_ROTORS] = {0}, Qm[FRAME_MAX_ROTORS] = {0};
-	double Im[FRAME_MAX_ROTORS] = {0}, tt[FRAME_MAX_ROTORS] = {0}, e[FRAME_MAX_ROTORS] = {0};
-	double dd[FRAME_MAX_ROTORS] = {0}; /* the duties of the throttles (esc.h) */
-	double vax[FRAME_MAX_ROTORS] = {0};
+	double T[FRAME_MAX_ROTORS], Qp[FRAME_MAX_ROTORS], Qm[FRAME_MAX_ROTORS];
+	double Im[FRAME_MAX_ROTORS], tt[FRAME_MAX_ROTORS], e[FRAME_MAX_ROTORS];
+	double dd[FRAME_MAX_ROTORS]; /* the duties of the throttles (esc.h) */
+	double vax[FRAME_MAX_ROTORS];
+	/* the first n entries only (this runs at every RHS evaluation) */
+	for (int i = 0; i < n; i++)
+		T[i] = Qp[i] = Qm[i] = Im[i] = tt[i] = e[i] = dd[i] = vax[i] = 0;
 	double kv = mot->kv_rad_per_s_per_V, Rm = motor_r_ohm(mot) + m->esc.r_ohm;
 	double soc = 1.0 - x[DYN_R + n] / (3600.0 * m->pack->capacity_Ah);
 	double v_oc = battery_pack_ocv(m->pack, soc), v_bus = v_oc, i_bus, ripple = 0;
