@@ -244,19 +244,19 @@ static double omega_for_thrust(const struct ctrl *c, double thrust_N, double v_a
 	const struct proptab *t = c->m->tab;
 	double lo = 0, hi = 1.5 * proptab_omega_max(t), T = 0, dT = 0;
 	bool warm = guess > 0 && guess < hi;
-	if (warm) /* T increases with Omega: at least the thrust at guess, then within the bracket */
-		proptab_thrust(t, guess, v_axial, &T, &dT);
-	if (!warm || T < thrust_N) {
-		double Th, dTh;
-		proptab_thrust(t, hi, v_axial, &Th, &dTh);
-		if (Th < thrust_N) /* beyond the table: linear continuation */
-			return dTh > 0 ? hi + (thrust_N - Th) / dTh : hi;
+	/* T increases with Omega: the thrust beyond the table's end is checked
+	 * first, or, from a warm start, once an iterate would leave the bracket
+	 * upwards (below it the iteration is the same either way) */
+	bool top_checked = !warm;
+	if (!warm) {
+		proptab_thrust(t, hi, v_axial, &T, &dT);
+		if (T < thrust_N) /* beyond the table: linear continuation */
+			return dT > 0 ? hi + (thrust_N - T) / dT : hi;
 	}
-	/* safeguarded Newton: T(Omega) increases with Omega */
-	double w = warm ? guess : 0.5 * hi;
+	/* safeguarded Newton */
+	double w = warm ? guess : 0.5 * hi, top = hi;
 	for (int it = 0; it < 60; it++) {
-		if (it > 0 || !warm)
-			proptab_thrust(t, w, v_axial, &T, &dT);
+		proptab_thrust(t, w, v_axial, &T, &dT);
 		double f = T - thrust_N;
 		if (f < 0)
 			lo = w;
@@ -265,6 +265,13 @@ static double omega_for_thrust(const struct ctrl *c, double thrust_N, double v_a
 		if (fabs(f) <= 1e-12 * thrust_N)
 			break;
 		double wn = dT > 0 ? w - f / dT : 0.5 * (lo + hi);
+		if (!top_checked && hi == top && (!(dT > 0) || !(wn < hi))) {
+			double Th, dTh;
+			top_checked = true;
+			proptab_thrust(t, top, v_axial, &Th, &dTh);
+			if (Th < thrust_N)
+				return dTh > 0 ? top + (thrust_N - Th) / dTh : top;
+		}
 		if (!(wn > lo && wn < hi))
 			wn = 0.5 * (lo + hi);
 		if (fabs(wn - w) <= 1e-12 * (1 + w)) {

@@ -97,15 +97,22 @@ void proptab_free(struct proptab *t)
 double proptab_omega_max(const struct proptab *t) { return t->omega_max; }
 double proptab_v_max(const struct proptab *t) { return t->v_max; }
 
-/* Keys' cubic convolution kernel weights (a = -0.5) and their derivatives
- * for the four nodes around fractional position s in [0, 1). */
-static void keys(double s, double w[4], double dw[4])
+/* Keys' cubic convolution kernel weights (a = -0.5) for the four nodes
+ * around fractional position s in [0, 1). */
+static void keys_w(double s, double w[4])
 {
 	double s2 = s * s, s3 = s2 * s;
 	w[0] = -0.5 * s3 + s2 - 0.5 * s;
 	w[1] = 1.5 * s3 - 2.5 * s2 + 1.0;
 	w[2] = -1.5 * s3 + 2.0 * s2 + 0.5 * s;
 	w[3] = 0.5 * s3 - 0.5 * s2;
+}
+
+/* ... and their derivatives. */
+static void keys(double s, double w[4], double dw[4])
+{
+	keys_w(s, w);
+	double s2 = s * s;
 	dw[0] = -1.5 * s2 + 2.0 * s - 0.5;
 	dw[1] = 4.5 * s2 - 5.0 * s;
 	dw[2] = -4.5 * s2 + 4.0 * s + 0.5;
@@ -159,7 +166,8 @@ static void interp2(const struct proptab *t, double omega, double v, double f[2]
 	}
 }
 
-/* The cell and the weights of interp2 (ww, dww along omega, wv along v). */
+/* The cell and the weights of interp2 (ww, dww along omega: dww may be
+ * NULL; wv along v). */
 static void interp2_cell(const struct proptab *t, double omega, double v, int *iw_out, int *iv_out,
 			 double ww[4], double dww[4], double wv[4])
 {
@@ -173,11 +181,13 @@ static void interp2_cell(const struct proptab *t, double omega, double v, int *i
 		iv = t->nv > 1 ? t->nv - 2 : 0;
 	if (iv < 0)
 		iv = 0;
-	double dwv[4];
-	keys(xw - iw, ww, dww);
+	if (dww)
+		keys(xw - iw, ww, dww);
+	else
+		keys_w(xw - iw, ww);
 	wv[0] = wv[2] = wv[3] = 0, wv[1] = 1;
 	if (t->nv > 1)
-		keys(xv - iv, wv, dwv);
+		keys_w(xv - iv, wv);
 	*iw_out = iw;
 	*iv_out = iv;
 }
@@ -218,8 +228,8 @@ void proptab_thrust(const struct proptab *t, double omega, double v, double *thr
 static void interp2_values(const struct proptab *t, double omega, double v, double f[2])
 {
 	int iw, iv;
-	double ww[4], dww[4], wv[4];
-	interp2_cell(t, omega, v, &iw, &iv, ww, dww, wv);
+	double ww[4], wv[4];
+	interp2_cell(t, omega, v, &iw, &iv, ww, NULL, wv);
 	f[0] = f[1] = 0;
 	for (int j = 0; j < 4; j++) {
 		if (wv[j] == 0)
