@@ -171,16 +171,13 @@ static void interp2(const struct proptab *t, double omega, double v, double f[2]
 static void interp2_cell(const struct proptab *t, double omega, double v, int *iw_out, int *iv_out,
 			 double ww[4], double dww[4], double wv[4])
 {
+	/* omega, v >= 0 (the callers clamp): truncation is the floor */
 	double xw = omega / t->dw, xv = t->nv > 1 ? v / t->dv : 0;
-	int iw = (int)floor(xw), iv = (int)floor(xv);
+	int iw = (int)xw, iv = (int)xv;
 	if (iw > PROPTAB_NW - 2)
 		iw = PROPTAB_NW - 2;
-	if (iw < 0)
-		iw = 0;
 	if (iv > t->nv - 2)
 		iv = t->nv > 1 ? t->nv - 2 : 0;
-	if (iv < 0)
-		iv = 0;
 	if (dww)
 		keys(xw - iw, ww, dww);
 	else
