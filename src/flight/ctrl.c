@@ -177,21 +177,23 @@ static double full_throttle_excess(double omega, void *ctx)
 }
 
 #define FULL_THROTTLE_RTOL 1e-14   /* on omega: the bisection it replaced stopped at 1e-15 of the range */
-#define FULL_THROTTLE_WARM 1e-3    /* half-width of the warm-start bracket, relative */
+/* half-widths of the warm-start brackets, relative: the speed moves by
+ * less than 1e-6 in most controller periods of a rotor-out run */
+static const double full_throttle_warm[2] = {2e-6, 1e-3};
 
 /* The highest speed a rotor reaches statically: full throttle on v_bus,
  * capped where the motor current reaches the model's limit (the trim's
  * bound, trim.h). Brent's method on full_throttle_excess, bracketed within
- * FULL_THROTTLE_WARM of guess (the last step's answer: the bus moves little
+ * full_throttle_warm of guess (the last step's answer: the bus moves little
  * in one period) when that brackets it, else over the whole table. */
 static double omega_full_throttle(const struct dyn_model *m, double v_bus, double guess)
 {
 	struct full_throttle f = {m, v_bus, m->current_limit_a > 0 ? m->current_limit_a : (double)INFINITY};
 	double top = 1.2 * proptab_omega_max(m->tab), lo = 0, hi = top, flo = 0, fhi = 0;
 	bool warm = false;
-	if (guess > 0 && guess < top) {
-		lo = (1 - FULL_THROTTLE_WARM) * guess;
-		hi = fmin((1 + FULL_THROTTLE_WARM) * guess, top);
+	for (int k = 0; k < 2 && !warm && guess > 0 && guess < top; k++) {
+		lo = (1 - full_throttle_warm[k]) * guess;
+		hi = fmin((1 + full_throttle_warm[k]) * guess, top);
 		flo = full_throttle_excess(lo, &f);
 		fhi = flo < 0 ? full_throttle_excess(hi, &f) : -1;
 		warm = flo < 0 && fhi >= 0;
