@@ -71,7 +71,7 @@ static double default_duration(const struct scenario *s, double g)
 	}
 }
 
-/* What the output callback watches. */
+/* What the output callback watches (aux, NULL without a CSV, only for the CSV). */
 struct recorder {
 	const struct scenario *s;
 	struct scenario_metrics *m;
@@ -303,6 +303,7 @@ enum rs_status scenario_run(const struct design_build *b, const struct scenario 
 	rec.csv.f = csv;
 	cfg.output = record;
 	cfg.output_ctx = &rec;
+	cfg.output_no_aux = csv == NULL; /* the metrics need the state only */
 	struct sim_result res;
 	if ((st = sim_run(&model, &cfg, x0, u0, &res, err)) != RS_OK)
 		return st;

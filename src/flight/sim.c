@@ -150,9 +150,10 @@ static int emit(const struct sim_config *c, struct run *r, double t, const doubl
 		return 0;
 	double xd[DYN_MAX_STATE];
 	struct dyn_aux aux;
-	dyn_rhs(&r->m, x, r->u, xd, &aux);
+	if (!c->output_no_aux)
+		dyn_rhs(&r->m, x, r->u, xd, &aux);
 	res->outputs++;
-	return c->output(t, x, r->u, &aux, &r->m, c->output_ctx);
+	return c->output(t, x, r->u, c->output_no_aux ? NULL : &aux, &r->m, c->output_ctx);
 }
 
 /* Apply the events due in (t_prev, t] (t_prev < 0 at the start); returns how many. */

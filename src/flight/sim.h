@@ -68,7 +68,8 @@ typedef int (*sim_ctrl_fn)(double t, const double *x, const struct dyn_model *m,
 			   void *ctx);
 
 /* Output at a fixed rate: time, state, the throttles held at t, and the
- * derived quantities. Return 0, or nonzero to stop (RS_EIO). */
+ * derived quantities (NULL with sim_config.output_no_aux). Return 0, or
+ * nonzero to stop (RS_EIO). */
 typedef int (*sim_output_fn)(double t, const double *x, const double *throttle,
 			     const struct dyn_aux *aux, const struct dyn_model *m, void *ctx);
 
@@ -99,6 +100,8 @@ struct sim_config {
 	void *ctrl_ctx;
 	sim_output_fn output;   /* may be NULL */
 	void *output_ctx;
+	bool output_no_aux;     /* the callback reads no derived quantities: it gets aux = NULL,
+				   and no RHS evaluation is spent per output */
 	struct sim_event events[SIM_MAX_EVENTS];
 	int n_events;
 };
