@@ -1,7 +1,8 @@
 /* test_dyn.c: the equations of motion: quaternion helpers against hand-worked
  * rotations, zero derivative at the NLopt trims, symmetry, the bus in closed
- * form against bisection, and the rotor-speed equation's steady state
- * against the motor/prop balance of rotor.c. */
+ * form against bisection, the rotor-speed equation's steady state
+ * against the motor/prop balance of rotor.c, and the table lookups the
+ * equations of motion and the controller use against proptab_eval. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -255,6 +256,33 @@ static void test_rotor_steady_state(void **state)
 	design_build_free(&b);
 }
 
+/* proptab_loads (dyn_rhs) and proptab_thrust (the controller's inversion)
+ * are proptab_eval without the other outputs: the same values to the bit,
+ * inside the grid, on its edges, below 0 and beyond both ends. */
+static void test_table_lookups(void **state)
+{
+	(void)state;
+	struct design_build b;
+	build("hex-x", &b);
+	double wmax = proptab_omega_max(b.tab), vmax = proptab_v_max(b.tab);
+	double vs[] = {-1.0, 0.0, 0.37 * vmax, vmax, 1.5 * vmax};
+	for (int k = -2; k <= 130; k++) {
+		double w = wmax * k / 100.0 + 0.123;
+		for (size_t j = 0; j < sizeof vs / sizeof *vs; j++) {
+			struct proptab_out po;
+			double T, Q, T2, dT;
+			proptab_eval(b.tab, w, vs[j], &po);
+			proptab_loads(b.tab, w, vs[j], &T, &Q);
+			proptab_thrust(b.tab, w, vs[j], &T2, &dT);
+			assert_close(T, po.thrust_N, 0, 0);
+			assert_close(Q, po.torque_Nm, 0, 0);
+			assert_close(T2, po.thrust_N, 0, 0);
+			assert_close(dT, po.dT_domega, 0, 0);
+		}
+	}
+	design_build_free(&b);
+}
+
 /* The rotor inertia rule by hand: 20 g, 0.28 m prop; 100 g motor. */
 static void test_rotor_inertia_rule(void **state)
 {
@@ -272,6 +300,7 @@ int main(void)
 		cmocka_unit_test(test_symmetric_hex),
 		cmocka_unit_test(test_bus_clamp),
 		cmocka_unit_test(test_rotor_steady_state),
+		cmocka_unit_test(test_table_lookups),
 		cmocka_unit_test(test_rotor_inertia_rule),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);

@@ -1,13 +1,22 @@
 /* test_sim.c: the CVODE driver: free-fall conservation with an asymmetric
  * inertia, open-loop hover at the NLopt trim, ground contact at the
- * analytic time, controller timing, events, CSV, error paths. */
+ * analytic time, controller timing, events, the ESC lag in closed form,
+ * the closed-loop rotor-out run against a tight-tolerance reference, the
+ * compiled vector operations against SUNDIALS' own, CSV, error paths. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include "ctrl.h"
 #include "db.h"
 #include "design.h"
 #include "dyn.h"
+#include "scenario.h"
 #include "sim.h"
+#include "simvec_impl.h"
 #include "trim.h"
 #include "testdesign.h"
 
@@ -421,6 +430,257 @@ static void test_input_jumps(void **state)
 	design_build_free(&b);
 }
 
+/* ---- the ESC lag in closed form ----------------------------------------------- */
+
+/* With an ESC lag the applied throttles are not integrated (sim.c,
+ * full_state): under the held command u they follow x(t) = u + (x(t0) - u)
+ * exp(-(t - t0) / tau) exactly. The lag states at the end equal that
+ * recursion over the square controller's commands, and the rest of the
+ * state matches a restart-at-every-step run at rtol 1e-13. */
+static void test_esc_lag_closed_form(void **state)
+{
+	(void)state;
+	struct design_build b;
+	struct trim_result r;
+	struct dyn_model m;
+	double x[DYN_MAX_STATE];
+	hover_setup("hex-x", 10.0, &b, &r, &m, x);
+	m.esc_tau_s = DYN_ESC_TAU_S;
+	struct sim_result ref, res;
+	square_run(&m, x, &r, SIM_ADAMS, SIM_RESTART_REINIT, 1e-13, &ref);
+	square_run(&m, x, &r, SIM_ADAMS, SIM_RESTART_AUTO, SIM_RTOL_DEFAULT, &res);
+	int n = 6;
+	double lag[FRAME_MAX_ROTORS], u[FRAME_MAX_ROTORS], f = exp(-0.004 / DYN_ESC_TAU_S);
+	struct square sq = {r.throttle, n};
+	memcpy(lag, r.throttle, sizeof(double) * (size_t)n); /* settled at the initial throttles */
+	for (long k = 0; k < 500; k++) {  /* 2 s of 4 ms periods: commands at t = 0 .. 1.996 s */
+		square_ctrl(0.004 * (double)k, x, &m, u, &sq);
+		for (int i = 0; i < n; i++)
+			lag[i] = u[i] + (lag[i] - u[i]) * f;
+	}
+	for (int i = 0; i < n; i++) {
+		assert_close(res.x[DYN_E(n) + i], lag[i], 0, 1e-14);
+		assert_close(ref.x[DYN_E(n) + i], lag[i], 0, 1e-14);
+	}
+	double dq, dp = state_error(&res, &ref, &dq), dw = 0;
+	for (int i = 0; i < n; i++)
+		dw = fmax(dw, fabs(res.x[DYN_R + i] - ref.x[DYN_R + i]));
+	printf("  ESC lag, jumps every 4 ms: position error %.2e m, quaternion error %.2e, rotor speed error "
+	       "%.2e rad/s; %ld steps, %ld RHS (reference %ld steps, %ld RHS)\n",
+	       dp, dq, dw, res.steps, res.rhs_evals, ref.steps, ref.rhs_evals);
+	assert_close(dp, 0, 0, 1e-7);
+	assert_close(dq, 0, 0, 1e-8);
+	assert_close(dw, 0, 0, 1e-5);
+	design_build_free(&b);
+}
+
+/* ---- closed loop: the scenario's rotor-out run against a reference ------------- */
+
+#define TRACK_MAX 1100
+
+/* The state at each output time (100 Hz). */
+struct track {
+	int n;
+	double x[TRACK_MAX][DYN_MAX_STATE];
+};
+
+static int track_output(double t, const double *x, const double *throttle, const struct dyn_aux *aux,
+			const struct dyn_model *m, void *ctx)
+{
+	(void)t, (void)throttle, (void)aux, (void)m;
+	struct track *tr = ctx;
+	if (tr->n < TRACK_MAX)
+		memcpy(tr->x[tr->n++], x, sizeof tr->x[0]);
+	return 0;
+}
+
+/* The closed loop of scenario_run for "rotor-out:1@2" over 10 s (hex-x,
+ * hover trim at 50 m, ESC lag, the flight controller at 250 Hz, rotor 1
+ * failing at 2 s), with the scenario's tolerances (rtol 1e-6, atol scale
+ * 1e3) times tol_factor. */
+static void rotor_out_run(const struct design_build *b, const struct trim_result *hover, double tol_factor,
+			  struct track *tr, struct sim_result *res)
+{
+	struct dyn_model m;
+	dyn_model_init(b, &m);
+	m.esc_tau_s = DYN_ESC_TAU_S;
+	double x0[DYN_MAX_STATE];
+	dyn_state_from_trim(&m, hover->omega, 0, NULL, SCENARIO_ALTITUDE_M, x0);
+	struct ctrl c;
+	struct ctrl_run run;
+	memset(&run, 0, sizeof run);
+	struct sim_config cfg;
+	sim_config_defaults(&cfg);
+	cfg.t_end_s = 10.0;
+	cfg.output_period_s = 0.01;
+	cfg.rtol = 1e-6 * tol_factor;
+	cfg.atol_scale = 1e3 * tol_factor;
+	ctrl_init(&c, &m, hover->omega, cfg.ctrl_period_s);
+	run.c = &c;
+	run.sp.pos[2] = SCENARIO_ALTITUDE_M;
+	run.sp.hold_position = true;
+	cfg.controller = ctrl_sim_step;
+	cfg.ctrl_ctx = &run;
+	cfg.events[0] = (struct sim_event){.t_s = 2.0, .fail_rotor = 0};
+	cfg.n_events = 1;
+	cfg.output = track_output;
+	cfg.output_ctx = tr;
+	cfg.output_no_aux = true;
+	tr->n = 0;
+	struct rs_error err;
+	enum rs_status st = sim_run(&m, &cfg, x0, hover->throttle, res, &err);
+	if (st != RS_OK)
+		print_error("%s\n", err.msg);
+	assert_int_equal(st, RS_OK);
+}
+
+/* The scenario's integration (the fast path: Adams, the ESC lag in closed
+ * form, renormalisation only beyond rtol, compiled vector operations)
+ * against the same run with rtol and every atol 100 times tighter, at
+ * every output time. Tolerance: the scenario asks for rtol 1e-6 with atol
+ * 1 um on position, 1e-7 rad/s on rates and 1e-4 rad/s on rotor speeds;
+ * over 10 s of closed loop with a failure the global error may grow past
+ * the local bound, so the bound here is 100 local tolerances: 1e-4 m in
+ * position, 1e-5 in the quaternion, 1e-4 of the rotor speed. The scenario's
+ * own verdict and metrics come out of scenario_run unchanged. */
+static void test_rotor_out_reference(void **state)
+{
+	(void)state;
+	struct design_build b;
+	build("hex-x", &b);
+	struct trim_result hover;
+	hover_trim(&b, &hover);
+	static struct track fast, ref;
+	struct sim_result rf, rr;
+	rotor_out_run(&b, &hover, 1.0, &fast, &rf);
+	rotor_out_run(&b, &hover, 0.01, &ref, &rr);
+	assert_int_equal(fast.n, ref.n);
+	assert_int_equal(fast.n, 1001);
+	int n = b.veh.n;
+	double dp = 0, dq = 0, dw = 0, wmax = 0, dz_end;
+	for (int k = 0; k < fast.n; k++) {
+		for (int a = 0; a < 3; a++)
+			dp = fmax(dp, fabs(fast.x[k][DYN_P + a] - ref.x[k][DYN_P + a]));
+		for (int a = 0; a < 4; a++)
+			dq = fmax(dq, fabs(fast.x[k][DYN_Q + a] - ref.x[k][DYN_Q + a]));
+		for (int i = 0; i < n; i++) {
+			dw = fmax(dw, fabs(fast.x[k][DYN_R + i] - ref.x[k][DYN_R + i]));
+			wmax = fmax(wmax, fabs(ref.x[k][DYN_R + i]));
+		}
+	}
+	dz_end = fabs(rf.x[DYN_P + 2] - rr.x[DYN_P + 2]);
+	printf("  rotor-out:1@2, 10 s: largest difference from the 100x tighter run: position %.2e m, "
+	       "quaternion %.2e, rotor speed %.2e rad/s (of %.0f); final altitude %.2e m; %ld steps, %ld RHS, "
+	       "%ld restarts, %.1f ms (reference %ld steps, %ld RHS)\n",
+	       dp, dq, dw, wmax, dz_end, rf.steps, rf.rhs_evals, rf.reinits, 1e3 * rf.wall_s, rr.steps, rr.rhs_evals);
+	assert_close(dp, 0, 0, 1e-4);
+	assert_close(dq, 0, 0, 1e-5);
+	assert_close(dw, 0, 0, 1e-4 * wmax);
+	/* no restart but the failure's: the quaternion norm stays within rtol */
+	assert_int_equal(rf.reinits, 1);
+	assert_true(rf.max_quat_norm_error < 1e-6);
+	design_build_free(&b);
+}
+
+/* ---- the compiled vector operations (simvec.c) ------------------------------------ */
+
+static double rnd(uint64_t *s)
+{
+	*s ^= *s << 13;
+	*s ^= *s >> 7;
+	*s ^= *s << 17;
+	return 4.0 * ((double)(*s >> 11) / 9007199254740992.0) - 2.0;
+}
+
+static void assert_same_bits(N_Vector a, N_Vector b, const char *what)
+{
+	if (memcmp(N_VGetArrayPointer(a), N_VGetArrayPointer(b), sizeof(double) * 20) != 0) {
+		print_error("%s: results differ\n", what);
+		fail();
+	}
+}
+
+/* Every operation simvec_install replaces gives SUNDIALS' own result to the
+ * bit, for the coefficients the serial vector treats as special cases
+ * (+-1, a = b, a = -b) and for general ones, in and out of place. */
+static void test_vector_ops(void **state)
+{
+	(void)state;
+	SUNContext ctx;
+	assert_int_equal(SUNContext_Create(NULL, &ctx), 0);
+	N_Vector x = N_VNew_Serial(20, ctx), y = N_VNew_Serial(20, ctx), w = N_VNew_Serial(20, ctx);
+	N_Vector z1 = N_VNew_Serial(20, ctx), z2 = N_VNew_Serial(20, ctx);
+	N_Vector f = N_VNew_Serial(20, ctx); /* carries the compiled operations */
+	simvec_install(f);
+	uint64_t s = 88172645463325252ull;
+	static const double coef[] = {1.0, -1.0, 0.5, -0.5, 2.0, 0.0, 1e-3, 3.7};
+	int nc = (int)(sizeof coef / sizeof *coef);
+	for (int rep = 0; rep < 20; rep++) {
+		for (int i = 0; i < 20; i++) {
+			N_VGetArrayPointer(x)[i] = rnd(&s);
+			N_VGetArrayPointer(y)[i] = rnd(&s);
+			N_VGetArrayPointer(w)[i] = fabs(rnd(&s)) + 0.1;
+		}
+		for (int i = 0; i < nc; i++)
+			for (int j = 0; j < nc; j++) {
+				double a = coef[i], c = coef[j];
+				N_VLinearSum_Serial(a, x, c, y, z1);
+				f->ops->nvlinearsum(a, x, c, y, z2);
+				assert_same_bits(z1, z2, "linear sum");
+				N_VScale_Serial(1.0, y, z1); /* in place: z = a x + c z */
+				N_VScale_Serial(1.0, y, z2);
+				N_VLinearSum_Serial(a, x, c, z1, z1);
+				f->ops->nvlinearsum(a, x, c, z2, z2);
+				assert_same_bits(z1, z2, "linear sum in place (y)");
+				N_VScale_Serial(1.0, x, z1); /* z = a z + c y */
+				N_VScale_Serial(1.0, x, z2);
+				N_VLinearSum_Serial(a, z1, c, y, z1);
+				f->ops->nvlinearsum(a, z2, c, y, z2);
+				assert_same_bits(z1, z2, "linear sum in place (x)");
+			}
+		for (int i = 0; i < nc; i++) {
+			N_VScale_Serial(coef[i], x, z1);
+			f->ops->nvscale(coef[i], x, z2);
+			assert_same_bits(z1, z2, "scale");
+			N_VScale_Serial(coef[i], z1, z1);
+			f->ops->nvscale(coef[i], z2, z2);
+			assert_same_bits(z1, z2, "scale in place");
+			N_VAddConst_Serial(x, coef[i], z1);
+			f->ops->nvaddconst(x, coef[i], z2);
+			assert_same_bits(z1, z2, "add const");
+			N_VConst_Serial(coef[i], z1);
+			f->ops->nvconst(coef[i], z2);
+			assert_same_bits(z1, z2, "const");
+			N_VCompare_Serial(fabs(coef[i]), x, z1);
+			f->ops->nvcompare(fabs(coef[i]), x, z2);
+			assert_same_bits(z1, z2, "compare");
+		}
+		N_VProd_Serial(x, y, z1);
+		f->ops->nvprod(x, y, z2);
+		assert_same_bits(z1, z2, "prod");
+		N_VDiv_Serial(x, w, z1);
+		f->ops->nvdiv(x, w, z2);
+		assert_same_bits(z1, z2, "div");
+		N_VAbs_Serial(x, z1);
+		f->ops->nvabs(x, z2);
+		assert_same_bits(z1, z2, "abs");
+		N_VInv_Serial(w, z1);
+		f->ops->nvinv(w, z2);
+		assert_same_bits(z1, z2, "inv");
+		N_VConst_Serial(0.0, z1);
+		N_VConst_Serial(0.0, z2);
+		assert_true(N_VInvTest_Serial(x, z1) == f->ops->nvinvtest(x, z2));
+		assert_same_bits(z1, z2, "inv test");
+		double r1[6] = {N_VWrmsNorm_Serial(x, w), N_VWSqrSumLocal_Serial(x, w), N_VMaxNorm_Serial(x),
+				N_VMin_Serial(x), N_VDotProd_Serial(x, y), 0};
+		double r2[6] = {f->ops->nvwrmsnorm(x, w), f->ops->nvwsqrsumlocal(x, w), f->ops->nvmaxnorm(x),
+				f->ops->nvmin(x), f->ops->nvdotprod(x, y), 0};
+		assert_memory_equal(r1, r2, sizeof r1);
+	}
+	N_VDestroy(x), N_VDestroy(y), N_VDestroy(w), N_VDestroy(z1), N_VDestroy(z2), N_VDestroy(f);
+	SUNContext_Free(&ctx);
+}
+
 /* ---- events: a rotor failure at t_f ----------------------------------------- */
 
 static void test_rotor_failure_event(void **state)
@@ -560,6 +820,9 @@ int main(void)
 		cmocka_unit_test(test_ground_contact),
 		cmocka_unit_test(test_controller_rate),
 		cmocka_unit_test(test_input_jumps),
+		cmocka_unit_test(test_esc_lag_closed_form),
+		cmocka_unit_test(test_rotor_out_reference),
+		cmocka_unit_test(test_vector_ops),
 		cmocka_unit_test(test_rotor_failure_event),
 		cmocka_unit_test(test_csv),
 		cmocka_unit_test(test_errors),
