@@ -11,17 +11,27 @@
  *    ends the run;
  *  - the attitude quaternion: the RHS rotates with q/|q|, and the state's
  *    quaternion is renormalised (then CVodeReInit, since the state changed)
- *    at a controller step where its norm error exceeds SIM_QUAT_TOL, after
- *    an event, and at every controller step in SIM_RESTART_REINIT mode. A
- *    restart at every step was measured to cost 5-8x the RHS evaluations
- *    and 3-4 digits of conservation (CVODE restarts at order 1), so the
- *    default lets the tolerances hold the norm (atol 1e-12 on q);
+ *    at a controller step where its norm error exceeds max(SIM_QUAT_TOL,
+ *    rtol), after an event, and at every controller step in
+ *    SIM_RESTART_REINIT mode. A restart at every step was measured to cost
+ *    5-8x the RHS evaluations and 3-4 digits of conservation (CVODE
+ *    restarts at order 1), so the default lets the tolerances hold the norm
+ *    (atol 1e-12 on q); below rtol the norm error is within what the error
+ *    control admits for q's components, and a restart would cost more than
+ *    the error it removes;
+ *  - the ESC lag states (dyn.h, esc_tau_s > 0) are not integrated: under
+ *    the command held since the last controller time t0 they are
+ *    x(t) = u + (x(t0) - u) exp(-(t - t0) / tau), exactly; CVODE integrates
+ *    the other dyn_nstate(n) - n states (integrated, the lag's derivative
+ *    would jump at every controller step and hold Adams to short steps);
  *  - output through a callback at a fixed rate (interpolated by CVODE to
  *    the output times, which do not disturb the step sequence).
  *
  * Method and tolerances (doc/dynamics.md has the measurements): Adams
  * (non-stiff, fixed-point iteration, no Jacobian) by default; BDF with the
- * dense linear solver on request. rtol 1e-10 (at the 250 Hz controller
+ * dense linear solver on request; CVODE's vectors carry compiled copies of
+ * the serial vector operations (simvec_impl.h: the same results to the
+ * bit). rtol 1e-10 (at the 250 Hz controller
  * period the step is bounded by the period, so 1e-10 costs no more than
  * 1e-8 and keeps |q| and the invariants to 1e-10); atol per component:
  * position 1e-9 m, velocity 1e-9 m/s, quaternion 1e-12, body rates
@@ -44,7 +54,8 @@
 
 #define SIM_RTOL_DEFAULT 1e-10
 #define SIM_CTRL_PERIOD_DEFAULT_S 0.004   /* 250 Hz, a usual flight-controller rate */
-#define SIM_QUAT_TOL 1e-10                /* quaternion norm error that triggers a renormalisation */
+#define SIM_QUAT_TOL 1e-10                /* least quaternion norm error that triggers a renormalisation
+					     (the run uses max(SIM_QUAT_TOL, rtol)) */
 
 enum sim_method {
 	SIM_ADAMS = 0,   /* Adams-Moulton, fixed-point nonlinear iteration (default) */
