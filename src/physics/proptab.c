@@ -97,15 +97,22 @@ void proptab_free(struct proptab *t)
 double proptab_omega_max(const struct proptab *t) { return t->omega_max; }
 double proptab_v_max(const struct proptab *t) { return t->v_max; }
 
-/* Keys' cubic convolution kernel weights (a = -0.5) and their derivatives
- * for the four nodes around fractional position s in [0, 1). */
-static void keys(double s, double w[4], double dw[4])
+/* Keys' cubic convolution kernel weights (a = -0.5) for the four nodes
+ * around fractional position s in [0, 1). */
+static void keys_w(double s, double w[4])
 {
 	double s2 = s * s, s3 = s2 * s;
 	w[0] = -0.5 * s3 + s2 - 0.5 * s;
 	w[1] = 1.5 * s3 - 2.5 * s2 + 1.0;
 	w[2] = -1.5 * s3 + 2.0 * s2 + 0.5 * s;
 	w[3] = 0.5 * s3 - 0.5 * s2;
+}
+
+/* ... and their derivatives. */
+static void keys(double s, double w[4], double dw[4])
+{
+	keys_w(s, w);
+	double s2 = s * s;
 	dw[0] = -1.5 * s2 + 2.0 * s - 0.5;
 	dw[1] = 4.5 * s2 - 5.0 * s;
 	dw[2] = -4.5 * s2 + 4.0 * s + 0.5;
@@ -157,6 +164,97 @@ static void interp2(const struct proptab *t, double omega, double v, double f[2]
 		fw[a] /= t->dw;
 		fv[a] /= t->nv > 1 ? t->dv : 1.0;
 	}
+}
+
+/* The cell and the weights of interp2 (ww, dww along omega: dww may be
+ * NULL; wv along v). */
+static void interp2_cell(const struct proptab *t, double omega, double v, int *iw_out, int *iv_out,
+			 double ww[4], double dww[4], double wv[4])
+{
+	/* omega, v >= 0 (the callers clamp): truncation is the floor */
+	double xw = omega / t->dw, xv = t->nv > 1 ? v / t->dv : 0;
+	int iw = (int)xw, iv = (int)xv;
+	if (iw > PROPTAB_NW - 2)
+		iw = PROPTAB_NW - 2;
+	if (iv > t->nv - 2)
+		iv = t->nv > 1 ? t->nv - 2 : 0;
+	if (dww)
+		keys(xw - iw, ww, dww);
+	else
+		keys_w(xw - iw, ww);
+	wv[0] = wv[2] = wv[3] = 0, wv[1] = 1;
+	if (t->nv > 1)
+		keys_w(xv - iv, wv);
+	*iw_out = iw;
+	*iv_out = iv;
+}
+
+void proptab_thrust(const struct proptab *t, double omega, double v, double *thrust_N, double *dT_domega)
+{
+	if (omega < 0)
+		omega = 0;
+	if (v < 0)
+		v = 0;
+	if (v > t->v_max)
+		v = t->v_max;
+	int iw, iv;
+	double ww[4], dww[4], wv[4], ct = 0, ctw = 0;
+	interp2_cell(t, omega > t->omega_max ? t->omega_max : omega, v, &iw, &iv, ww, dww, wv);
+	for (int j = 0; j < 4; j++) {
+		if (wv[j] == 0) /* interp2 adds nothing to the values or the omega slope then */
+			continue;
+		double row = 0, drow = 0;
+		for (int k = 0; k < 4; k++) {
+			double yc = t->gct[iv + j][iw + k];
+			row += ww[k] * yc;
+			drow += dww[k] * yc;
+		}
+		ct += wv[j] * row;
+		ctw += wv[j] * drow;
+	}
+	ctw /= t->dw;
+	if (omega > t->omega_max)
+		ctw = 0;
+	double n = omega / (2 * M_PI), dn = 1.0 / (2 * M_PI);
+	double D2 = t->D * t->D, D4 = D2 * D2, kT = t->rho * D4;
+	*thrust_N = ct * kT * n * n;
+	*dT_domega = kT * (ctw * n * n + 2 * ct * n * dn);
+}
+
+/* interp2's values alone, computed in the same order (the same bits). */
+static void interp2_values(const struct proptab *t, double omega, double v, double f[2])
+{
+	int iw, iv;
+	double ww[4], wv[4];
+	interp2_cell(t, omega, v, &iw, &iv, ww, NULL, wv);
+	f[0] = f[1] = 0;
+	for (int j = 0; j < 4; j++) {
+		if (wv[j] == 0)
+			continue;
+		double row[2] = {0, 0};
+		for (int k = 0; k < 4; k++) {
+			row[0] += ww[k] * t->gct[iv + j][iw + k];
+			row[1] += ww[k] * t->gcp[iv + j][iw + k];
+		}
+		f[0] += wv[j] * row[0];
+		f[1] += wv[j] * row[1];
+	}
+}
+
+void proptab_loads(const struct proptab *t, double omega, double v, double *thrust_N, double *torque_Nm)
+{
+	if (omega < 0)
+		omega = 0;
+	if (v < 0)
+		v = 0;
+	if (v > t->v_max)
+		v = t->v_max;
+	double f[2];
+	interp2_values(t, omega > t->omega_max ? t->omega_max : omega, v, f);
+	double n = omega / (2 * M_PI);
+	double D2 = t->D * t->D, D4 = D2 * D2, kT = t->rho * D4, kQ = t->rho * D4 * t->D / (2 * M_PI);
+	*thrust_N = f[0] * kT * n * n;
+	*torque_Nm = f[1] * kQ * n * n;
 }
 
 void proptab_eval(const struct proptab *t, double omega, double v, struct proptab_out *out)
