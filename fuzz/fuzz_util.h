@@ -1,4 +1,7 @@
-/* fuzz_util.h: write a fuzz input to a file for the loaders that take paths. */
+/* fuzz_util.h: what the harnesses share: the input as a stream in memory
+ * (fmemopen) for the readers that take one, as a file for the loaders that
+ * take a path, and the shipped databases, opened once per process (not per
+ * input) and kept until exit. */
 #ifndef RS_FUZZ_UTIL_H
 #define RS_FUZZ_UTIL_H
 
@@ -6,8 +9,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "db.h"
 
 static char fuzz_dir_path[64];
 
@@ -43,16 +49,44 @@ static const char *fuzz_dir(void)
 	return dir;
 }
 
+/* Overwrite the file in place and cut it to size: truncating a written file
+ * to zero (fopen "w") makes ext4 flush it to disk on close, which cost most
+ * of each run; an unchanged file is left alone. */
 static void fuzz_write(const char *path, const uint8_t *data, size_t size)
 {
-	FILE *f = fopen(path, "wb");
-	if (!f) {
+	int fd = open(path, O_WRONLY | O_CREAT, 0600);
+	if (fd < 0) {
 		perror(path);
 		abort();
 	}
-	if (size && fwrite(data, 1, size, f) != size)
+	if ((size && pwrite(fd, data, size, 0) != (ssize_t)size) || ftruncate(fd, (off_t)size) != 0)
 		abort();
-	fclose(f);
+	close(fd);
+}
+
+/* The input as a read-only stream; the caller fcloses it. */
+static inline FILE *fuzz_stream(const uint8_t *data, size_t size)
+{
+	FILE *f = fmemopen((void *)data, size, "r");
+	if (!f) {
+		perror("fmemopen");
+		abort();
+	}
+	return f;
+}
+
+/* The shipped databases (./data, as make fuzz and make test run), opened
+ * on the first call. */
+static inline struct rs_db *fuzz_db(void)
+{
+	struct rs_db_paths p = {"data", NULL, NULL, NULL, NULL};
+	struct rs_error err;
+	struct rs_db *db = rs_db_open(&p, &err);
+	if (!db) {
+		fprintf(stderr, "fuzz: the shipped databases: %s\n", err.msg);
+		abort();
+	}
+	return db;
 }
 
 #endif

@@ -139,6 +139,8 @@ void cli_csv_field(FILE *f, const char *s);
 void cli_csv_num(FILE *f, double v);
 extern const char *const cli_design_keys[];
 int cli_read_ini(const char *path, struct opts *o, struct ini_ctx *c);
+/* cli_read_ini from an open stream (the caller closes it); path names it. */
+int cli_read_ini_stream(FILE *f, const char *path, struct opts *o, struct ini_ctx *c);
 void cli_ini_free(struct ini_ctx *c);
 /* The design file of a command, when one is given (o->pos[0]), read into o
  * (cli_read_ini); on failure c is freed and the exit status returned. */

@@ -90,13 +90,20 @@ static int cli_on_ini_entry(void *user, const char *section, const char *name, c
 int cli_read_ini(const char *path, struct opts *o, struct ini_ctx *c)
 {
 	memset(c, 0, sizeof *c);
-	c->path = path;
 	FILE *f = fopen(path, "r");
 	if (!f)
 		return cli_usage_error("%s: cannot open: %s", path, strerror(errno));
+	int rc = cli_read_ini_stream(f, path, o, c);
+	fclose(f);
+	return rc;
+}
+
+int cli_read_ini_stream(FILE *f, const char *path, struct opts *o, struct ini_ctx *c)
+{
+	memset(c, 0, sizeof *c);
+	c->path = path;
 	ini_lines_init(&c->lines, f);
 	int line = ini_parse_stream(ini_lines_read, &c->lines, cli_on_ini_entry, c);
-	fclose(f);
 	/* the earliest error: inih goes on after a malformed line */
 	if (line != 0 && (!c->err.msg[0] || line < c->err.line))
 		return cli_usage_error("%s:%d: malformed line (expected 'key = value' or '[section]')", path, line);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 struct csvdb {
 	char *path;
@@ -109,27 +110,34 @@ char *rs_read_file(const char *path, size_t *len, struct rs_error *err)
 {
 	FILE *f = fopen(path, "rb");
 	char *buf = NULL;
-	size_t n = 0, cap = 0;
+	size_t n = 0, cap = 0, room = 4096;
+	struct stat st;
 	if (!f) {
 		rs_error_set(err, RS_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
 		return NULL;
 	}
+	/* A regular file's size, plus one byte to see the end and one for the
+	 * NUL, is read in one call; other streams grow by doubling. */
+	if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0)
+		room = (size_t)st.st_size + 2;
 	for (;;) {
-		if (!grow((void **)&buf, &cap, n + 65536, 1)) {
+		if (!grow((void **)&buf, &cap, n + room, 1)) {
 			rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 			goto fail;
 		}
-		size_t k = fread(buf + n, 1, cap - n, f);
+		size_t want = cap - n - 1; /* room for the NUL */
+		size_t k = fread(buf + n, 1, want, f);
 		n += k;
-		if (k == 0)
-			break;
+		if (k < want)
+			break; /* the end (or an error, below) */
+		room = 4096;
 	}
 	if (ferror(f)) {
 		rs_error_set(err, RS_EIO, path, 0, 0, "read error: %s", strerror(errno));
 		goto fail;
 	}
 	fclose(f);
-	buf[n] = '\0'; /* the last read found room and filled none of it */
+	buf[n] = '\0';
 	*len = n;
 	return buf;
 fail:
@@ -140,18 +148,24 @@ fail:
 
 struct csvdb *csvdb_read(const char *path, struct rs_error *err)
 {
+	size_t len = 0;
+	char *buf = rs_read_file(path, &len, err);
+	if (!buf)
+		return NULL;
+	struct csvdb *t = csvdb_parse(path, buf, len, err);
+	free(buf);
+	return t;
+}
+
+struct csvdb *csvdb_parse(const char *path, const char *buf, size_t len, struct rs_error *err)
+{
 	struct csv_parser p;
 	bool parser_ready = false;
-	size_t len = 0;
-	char *buf = NULL;
 	struct csvdb *t = calloc(1, sizeof *t);
 	if (!t || !(t->path = strdup(path))) {
 		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 		goto fail;
 	}
-	buf = rs_read_file(path, &len, err);
-	if (!buf)
-		goto fail;
 	if (memchr(buf, '\0', len)) {
 		rs_error_set(err, RS_EINVAL, path, 0, 0, "not a text file (contains a NUL byte)");
 		goto fail;
@@ -215,12 +229,10 @@ struct csvdb *csvdb_read(const char *path, struct rs_error *err)
 			goto fail;
 		}
 	csv_free(&p);
-	free(buf);
 	return t;
 fail:
 	if (parser_ready)
 		csv_free(&p);
-	free(buf);
 	csvdb_free(t);
 	return NULL;
 }

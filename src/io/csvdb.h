@@ -25,6 +25,9 @@
 struct csvdb;
 
 struct csvdb *csvdb_read(const char *path, struct rs_error *err);
+/* The same from len bytes in memory (buf need not be NUL-terminated); path
+ * names the text in messages and csvdb_path(). The table copies what it keeps. */
+struct csvdb *csvdb_parse(const char *path, const char *buf, size_t len, struct rs_error *err);
 void csvdb_free(struct csvdb *t);
 
 const char *csvdb_path(const struct csvdb *t);

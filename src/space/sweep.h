@@ -59,6 +59,10 @@ struct sweep_space {
  * carry file:line. */
 enum rs_status sweep_space_load(const char *path, const struct rs_db *db, struct sweep_space *s,
 				struct rs_error *err);
+/* The same from an open stream (e.g. fmemopen); path names it in messages.
+ * The caller closes f. */
+enum rs_status sweep_space_read(FILE *f, const char *path, const struct rs_db *db, struct sweep_space *s,
+				struct rs_error *err);
 /* Every motor, prop and battery, the batteries' own cells, one string, the
  * given layouts (NULL: quad-x, hex-x, octo-x), no constraints. */
 enum rs_status sweep_space_all(const struct rs_db *db, const char *layouts, struct sweep_space *s,

@@ -522,18 +522,27 @@ static int on_space_entry(void *user, const char *section, const char *name, con
 enum rs_status sweep_space_load(const char *path, const struct rs_db *db, struct sweep_space *s,
 				struct rs_error *err)
 {
+	FILE *f = fopen(path, "r");
+	if (!f) {
+		space_init(s);
+		return rs_error_set(err, RS_EIO, path, 0, 0, "cannot open the space file");
+	}
+	enum rs_status st = sweep_space_read(f, path, db, s, err);
+	fclose(f);
+	return st;
+}
+
+enum rs_status sweep_space_read(FILE *f, const char *path, const struct rs_db *db, struct sweep_space *s,
+				struct rs_error *err)
+{
 	struct space_ctx c;
 	memset(&c, 0, sizeof c);
 	space_init(s);
 	c.path = path;
 	c.db = db;
 	c.s = s;
-	FILE *f = fopen(path, "r");
-	if (!f)
-		return rs_error_set(err, RS_EIO, path, 0, 0, "cannot open the space file");
 	ini_lines_init(&c.lines, f);
 	int line = ini_parse_stream(ini_lines_read, &c.lines, on_space_entry, &c);
-	fclose(f);
 	enum rs_status st = RS_OK;
 	if (c.failed) {
 		if (err)
