@@ -142,6 +142,53 @@ static void test_duplicates(void **state)
 	csvdb_free(t);
 }
 
+/* rs_read_file reads a file of any size whole (one read for a regular file:
+ * sized by fstat, not a 64 KiB buffer per file), and csvdb_parse on the same
+ * bytes in memory gives csvdb_read's table. */
+static void test_read_whole_and_parse_memory(void **state)
+{
+	(void)state;
+	static char text[20000];
+	size_t len = 0;
+	len += (size_t)snprintf(text, sizeof text, "id,value\n");
+	for (int i = 0; len + 32 < sizeof text; i++)
+		len += (size_t)snprintf(text + len, sizeof text - len, "r%d,%d.5\n", i, i);
+	char p[512];
+	snprintf(p, sizeof p, "%s", write_file("big.csv", text, len)); /* (a static buffer) */
+	struct rs_error err;
+	size_t n = 0;
+	char *buf = rs_read_file(p, &n, &err);
+	assert_non_null(buf);
+	assert_int_equal(n, len);
+	assert_int_equal(buf[n], '\0');
+	assert_memory_equal(buf, text, len);
+	free(buf);
+	buf = rs_read_file(write_file("empty.csv", "", 0), &n, &err);
+	assert_non_null(buf);
+	assert_int_equal(n, 0);
+	assert_int_equal(buf[0], '\0');
+	free(buf);
+	struct csvdb *a = csvdb_read(p, &err), *b = csvdb_parse("mem.csv", text, len, &err);
+	assert_non_null(a);
+	assert_non_null(b);
+	assert_int_equal(csvdb_rows(a), csvdb_rows(b));
+	for (size_t r = 0; r < csvdb_rows(a); r++) {
+		assert_string_equal(csvdb_str(a, r, 1), csvdb_str(b, r, 1));
+		assert_int_equal(csvdb_line(a, r), csvdb_line(b, r));
+	}
+	assert_string_equal(csvdb_path(b), "mem.csv");
+	csvdb_free(a);
+	csvdb_free(b);
+	/* not NUL-terminated, and a NUL inside is refused as in a file */
+	b = csvdb_parse("mem.csv", "a,b\n1,2\nXX", 8, &err);
+	assert_non_null(b);
+	assert_int_equal(csvdb_rows(b), 1);
+	assert_string_equal(csvdb_str(b, 0, 1), "2");
+	csvdb_free(b);
+	assert_null(csvdb_parse("mem.csv", "a,b\n1\0,2\n", 9, &err));
+	assert_non_null(strstr(err.msg, "NUL"));
+}
+
 int main(void)
 {
 	assert_non_null(mkdtemp(dir));
@@ -152,6 +199,7 @@ int main(void)
 		cmocka_unit_test(test_empty_and_header_only),
 		cmocka_unit_test(test_malformed),
 		cmocka_unit_test(test_duplicates),
+		cmocka_unit_test(test_read_whole_and_parse_memory),
 	};
 	int rc = cmocka_run_group_tests(tests, NULL, NULL);
 	char cmd[600];

@@ -21,7 +21,8 @@ done
 mk() { mkdir -p "$out/corpus/$1"; }
 mk csv; i=0
 for f in motors.csv propellers.csv data/batteries.csv data/planets.csv data/frames.csv data/airfoils/index.csv; do
-  { printf "\\$(printf %o $i)"; cat "$f"; } > "$out/corpus/csv/seed$i"; i=$((i + 1))
+  # the header and the first rows: small seeds keep each run short
+  { printf "\\$(printf %o $i)"; head -n 20 "$f"; } > "$out/corpus/csv/seed$i"; i=$((i + 1))
 done
 mk units; k=0; for s in 2.5kg 900g 20min 1500m 15C 22.2V 1e3g 36km/h; do printf '\001%s' "$s" > "$out/corpus/units/u$k"; k=$((k + 1)); done
 mk geometry; printf '\000' > "$out/corpus/geometry/p0"; cat data/airfoils/naca4412_ncrit6/re_100000.csv >> "$out/corpus/geometry/p0"
@@ -33,7 +34,9 @@ for h in csv units geometry ini space; do
   $cc $cflags $san -fsanitize=fuzzer "fuzz/fuzz_$h.c" $out/obj/*.o $libs -o "$out/fuzz_$h"
   mkdir -p "fuzz/regressions/$h"
   echo "== fuzz_$h for $secs s"
-  if ! "$out/fuzz_$h" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -close_fd_mask=3 \
+  # -max_len: inputs up to 4 KiB (a parser's bugs do not need the whole
+  # database; a kept corpus from older runs may hold larger files)
+  if ! "$out/fuzz_$h" -max_total_time="$secs" -max_len=4096 -timeout=10 -rss_limit_mb=2048 -close_fd_mask=3 \
        -artifact_prefix="fuzz/regressions/$h/" -print_final_stats=1 "$out/corpus/$h" 2>"$out/fuzz_$h.log"; then
     echo "fuzz_$h: FINDING (see fuzz/regressions/$h and $out/fuzz_$h.log)"; status=1
   fi
