@@ -3,16 +3,22 @@
 
 #include <csv.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 struct csvdb {
 	char *path;
-	char **fields;     /* all fields of all records, header first */
+	char **fields;     /* all fields of all records, header first (into text) */
 	size_t nfields, capfields;
+	char *text;        /* every field, NUL-terminated, one after another: one
+			    * allocation for the table, not one per field */
+	size_t ntext, captext;
+	size_t *off;       /* while parsing: each field's offset in text (which moves) */
 	size_t *rec_start; /* index into fields of each record's first field */
 	size_t *rec_len;   /* fields in each record */
 	long *rec_line;    /* physical line each record starts on */
@@ -71,16 +77,16 @@ static void on_field(void *s, size_t len, void *data)
 			return;
 		}
 	}
-	char *f = malloc(len + 1);
-	if (!f || !grow((void **)&t->fields, &t->capfields, t->nfields + 1, sizeof *t->fields)) {
-		free(f);
+	if (!grow((void **)&t->text, &t->captext, t->ntext + len + 1, 1) ||
+	    !grow((void **)&t->off, &t->capfields, t->nfields + 1, sizeof *t->off)) {
 		t->oom = true;
 		return;
 	}
 	if (len)
-		memcpy(f, s, len);
-	f[len] = '\0';
-	t->fields[t->nfields++] = f;
+		memcpy(t->text + t->ntext, s, len);
+	t->text[t->ntext + len] = '\0';
+	t->off[t->nfields++] = t->ntext;
+	t->ntext += len + 1;
 	t->rec_len[t->nrec - 1]++;
 	t->cur_nf++;
 }
@@ -96,9 +102,9 @@ void csvdb_free(struct csvdb *t)
 {
 	if (!t)
 		return;
-	for (size_t i = 0; i < t->nfields; i++)
-		free(t->fields[i]);
 	free(t->fields);
+	free(t->text);
+	free(t->off);
 	free(t->rec_start);
 	free(t->rec_len);
 	free(t->rec_line);
@@ -108,41 +114,43 @@ void csvdb_free(struct csvdb *t)
 
 char *rs_read_file(const char *path, size_t *len, struct rs_error *err)
 {
-	FILE *f = fopen(path, "rb");
+	/* POSIX read(2), not stdio: no FILE and no second buffer per file */
+	int fd = open(path, O_RDONLY);
 	char *buf = NULL;
 	size_t n = 0, cap = 0, room = 4096;
 	struct stat st;
-	if (!f) {
+	if (fd < 0) {
 		rs_error_set(err, RS_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
 		return NULL;
 	}
 	/* A regular file's size, plus one byte to see the end and one for the
-	 * NUL, is read in one call; other streams grow by doubling. */
-	if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0)
+	 * NUL, is read in one call; other files grow by doubling. */
+	if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0)
 		room = (size_t)st.st_size + 2;
 	for (;;) {
 		if (!grow((void **)&buf, &cap, n + room, 1)) {
 			rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 			goto fail;
 		}
-		size_t want = cap - n - 1; /* room for the NUL */
-		size_t k = fread(buf + n, 1, want, f);
-		n += k;
-		if (k < want)
-			break; /* the end (or an error, below) */
-		room = 4096;
+		ssize_t k = read(fd, buf + n, cap - n - 1); /* room for the NUL */
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k < 0) {
+			rs_error_set(err, RS_EIO, path, 0, 0, "read error: %s", strerror(errno));
+			goto fail;
+		}
+		if (k == 0)
+			break;
+		n += (size_t)k;
+		room = n + 1 < cap ? 1 : 4096; /* the size was right: one more read sees the end */
 	}
-	if (ferror(f)) {
-		rs_error_set(err, RS_EIO, path, 0, 0, "read error: %s", strerror(errno));
-		goto fail;
-	}
-	fclose(f);
+	close(fd);
 	buf[n] = '\0';
 	*len = n;
 	return buf;
 fail:
 	free(buf);
-	fclose(f);
+	close(fd);
 	return NULL;
 }
 
@@ -205,6 +213,15 @@ struct csvdb *csvdb_parse(const char *path, const char *buf, size_t len, struct 
 		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 		goto fail;
 	}
+	/* Offsets into text become pointers once it no longer moves. */
+	if (t->nfields && !(t->fields = malloc(t->nfields * sizeof *t->fields))) {
+		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
+		goto fail;
+	}
+	for (size_t i = 0; i < t->nfields; i++)
+		t->fields[i] = t->text + t->off[i];
+	free(t->off);
+	t->off = NULL;
 	/* The header's names must be unique and non-empty. */
 	for (size_t i = 0; t->nrec > 0 && i < t->rec_len[0]; i++) {
 		const char *a = t->fields[i];
