@@ -1,9 +1,9 @@
 /* fuzz_csv.c: every CSV database loader on arbitrary bytes. The first byte
  * picks the loader; the rest is the file. A loader must either return a
- * table or fail with a message: never crash, hang or leak. The loaders take
- * a path, so their input goes through a scratch file; the typed getters
- * read the table parsed from memory (csvdb_parse, what csvdb_read runs on
- * the file's bytes). */
+ * table or fail with a message: never crash, hang or leak. The text is read
+ * from memory (motor_parse, prop_parse, planet_parse, frame_parse and
+ * csvdb_parse: the loaders' own code on the bytes a file would hold); the
+ * battery loader, which has no such entry yet, reads a scratch file. */
 #include "battery.h"
 #include "csvdb.h"
 #include "frame.h"
@@ -19,22 +19,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	static char path[128];
 	if (size < 1)
 		return 0;
-	if (!path[0])
-		snprintf(path, sizeof path, "%s/in.csv", fuzz_dir());
+	const char *text = (const char *)data + 1;
+	size_t len = size - 1;
 	struct rs_error err;
 	size_t n = 0;
 	void *p = NULL;
-	if (data[0] % 6 < 5)
-		fuzz_write(path, data + 1, size - 1);
 	switch (data[0] % 6) {
-	case 0: p = motor_load(path, &n, &err); break;
-	case 1: p = prop_load(path, &n, &err); break;
-	case 2: p = battery_load(path, &n, &err); break;
-	case 3: p = planet_load(path, &n, &err); break;
-	case 4: p = frame_load(path, &n, &err); break;
+	case 0: p = motor_parse("motors.csv", text, len, &n, &err); break;
+	case 1: p = prop_parse("propellers.csv", text, len, &n, &err); break;
+	case 2:
+		if (!path[0])
+			snprintf(path, sizeof path, "%s/in.csv", fuzz_dir());
+		fuzz_write(path, data + 1, len);
+		p = battery_load(path, &n, &err);
+		break;
+	case 3: p = planet_parse("planets.csv", text, len, &n, &err); break;
+	case 4: p = frame_parse("frames.csv", text, len, &n, &err); break;
 	default: {
 		/* the typed getters on every field */
-		struct csvdb *t = csvdb_parse("in.csv", (const char *)data + 1, size - 1, &err);
+		struct csvdb *t = csvdb_parse("in.csv", text, len, &err);
 		if (t) {
 			for (size_t r = 0; r < csvdb_rows(t); r++)
 				for (int c = 0; c < (int)csvdb_ncols(t); c++) {

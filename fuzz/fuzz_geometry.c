@@ -1,9 +1,9 @@
-/* fuzz_geometry.c: the propeller geometry loader and the airfoil polar
- * loader, through the model that reads them. Byte 0 picks which one. What
- * does not depend on the input is made once per process: the scratch
- * airfoil index that points at the fuzzed polar, and the shipped sections
- * the blade-element model borrows (prop_model_create_sections, the same
- * model bit for bit as loading them per propeller). */
+/* fuzz_geometry.c: the propeller geometry reader and the airfoil polar
+ * reader, through the model that reads them. Byte 0 picks which one; the
+ * rest is the file's text, read from memory (airfoil_parse_polar and
+ * prop_model_create_sections_text: the checks of airfoil_load and of a
+ * geometry file). The shipped sections the blade-element model borrows are
+ * loaded once per process, not per input. */
 #include "airfoil.h"
 #include "fuzz_util.h"
 #include "planet.h"
@@ -11,24 +11,9 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-struct fuzz_geometry_state {
-	char adir[160], polar[200], geom[160];
-	struct airfoil *inner, *outer; /* the default sections, data/airfoils */
-};
-
-static void fuzz_geometry_init(struct fuzz_geometry_state *g)
+/* The default sections from data/airfoils, as prop_model_create loads them. */
+static void fuzz_geometry_sections(struct airfoil **inner, struct airfoil **outer)
 {
-	const char *dir = fuzz_dir();
-	char idx[200];
-	static const uint8_t index[] = "airfoil_id,name,ncrit,mach,re,file\nfz,F,6,0,100000,fz/re_100000.csv\n";
-	snprintf(g->adir, sizeof g->adir, "%s/airfoils", dir);
-	mkdir(g->adir, 0700);
-	snprintf(idx, sizeof idx, "%s/fz", g->adir);
-	mkdir(idx, 0700);
-	snprintf(idx, sizeof idx, "%s/index.csv", g->adir);
-	fuzz_write(idx, index, sizeof index - 1);
-	snprintf(g->polar, sizeof g->polar, "%s/fz/re_100000.csv", g->adir);
-	snprintf(g->geom, sizeof g->geom, "%s/geom.csv", dir);
 	struct prop_bemt_opts o;
 	struct prop p;
 	struct rs_error err;
@@ -39,8 +24,8 @@ static void fuzz_geometry_init(struct fuzz_geometry_state *g)
 	struct airfoil_opts ao = {.cd_max = o.cd_max,
 				  .low_re = (enum airfoil_low_re)o.low_re,
 				  .viterna_start = (enum airfoil_viterna_start)o.viterna_start};
-	if (!(g->inner = airfoil_load_opts("data/airfoils", ain, &ao, &err)) ||
-	    !(g->outer = airfoil_load_opts("data/airfoils", aout, &ao, &err))) {
+	if (!(*inner = airfoil_load_opts("data/airfoils", ain, &ao, &err)) ||
+	    !(*outer = airfoil_load_opts("data/airfoils", aout, &ao, &err))) {
 		fprintf(stderr, "fuzz_geometry: the shipped sections: %s\n", err.msg);
 		abort();
 	}
@@ -48,16 +33,14 @@ static void fuzz_geometry_init(struct fuzz_geometry_state *g)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	static struct fuzz_geometry_state g;
+	static struct airfoil *inner, *outer;
 	struct rs_error err;
 	if (size < 1)
 		return 0;
-	if (!g.inner)
-		fuzz_geometry_init(&g);
+	const char *text = (const char *)data + 1;
 	if (data[0] % 2 == 0) {
-		/* a polar file behind a valid index */
-		fuzz_write(g.polar, data + 1, size - 1);
-		struct airfoil *af = airfoil_load(g.adir, "fz", &err);
+		/* a polar file at Re 1e5 */
+		struct airfoil *af = airfoil_parse_polar("fz", "re_100000.csv", text, size - 1, 1e5, NULL, &err);
 		if (af) {
 			struct airfoil_coeffs c;
 			for (int k = -40; k <= 40; k++)
@@ -66,7 +49,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		}
 	} else {
 		/* a blade geometry file for a 10 x 5 in propeller */
-		fuzz_write(g.geom, data + 1, size - 1);
+		if (!inner)
+			fuzz_geometry_sections(&inner, &outer);
 		struct prop p;
 		memset(&p, 0, sizeof p);
 		snprintf(p.id, sizeof p.id, "fz");
@@ -74,8 +58,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		p.pitch_m = 0.127;
 		p.blades = 2;
 		p.mass_kg = 0.02;
-		snprintf(p.geometry, sizeof p.geometry, "%s", g.geom);
-		struct prop_model *m = prop_model_create_sections(&p, g.inner, g.outer, NULL, &err);
+		struct prop_model *m = prop_model_create_sections_text(&p, "geom.csv", text, size - 1, inner, outer,
+								      NULL, &err);
 		if (m) {
 			struct atmosphere atm = {288.15, 101325, 1.225, 1.789e-5, 340.3, 9.80665};
 			struct prop_point pt;

@@ -164,9 +164,39 @@ static void test_errors(void **state)
 	assert_non_null(strstr(err.msg, "no_such_airfoil"));
 }
 
+/* airfoil_parse_polar on a polar file's text gives that polar as airfoil_load
+ * uses it: at its own Reynolds number the two agree exactly. */
+static void test_parse_polar_text(void **state)
+{
+	(void)state;
+	struct rs_error err;
+	size_t len = 0;
+	char *text = rs_read_file("data/airfoils/naca4412_ncrit6/re_100000.csv", &len, &err);
+	assert_non_null(text);
+	struct airfoil *one = airfoil_parse_polar("n", "re_100000.csv", text, len, 1e5, NULL, &err);
+	struct airfoil *all = airfoil_load("data/airfoils", "naca4412_ncrit6", &err);
+	assert_non_null(one);
+	assert_non_null(all);
+	for (int k = -30; k <= 30; k++) {
+		struct airfoil_coeffs a, b;
+		airfoil_eval(one, k * 0.1, 1e5, 0, &a);
+		airfoil_eval(all, k * 0.1, 1e5, 0, &b);
+		assert_close(a.cl, b.cl, 1e-12, 1e-12);
+		assert_close(a.cd, b.cd, 1e-12, 1e-12);
+	}
+	airfoil_free(all);
+	airfoil_free(one);
+	/* the checks of a polar file: angles must increase */
+	static const char bad[] = "alpha_deg,cl,cd\n1,0.1,0.01\n0,0,0.01\n";
+	assert_null(airfoil_parse_polar("n", "bad.csv", bad, strlen(bad), 1e5, NULL, &err));
+	assert_non_null(strstr(err.msg, "bad.csv:3"));
+	free(text);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_parse_polar_text),
 		cmocka_unit_test(test_tabulated_points),
 		cmocka_unit_test(test_re_interpolation),
 		cmocka_unit_test(test_extrapolation),

@@ -4,6 +4,7 @@
 
 #include "frame.h"
 #include "testutil.h"
+#include "csvdb.h"
 
 static struct frame_layout *L;
 static size_t nl;
@@ -141,9 +142,28 @@ static void test_effectiveness(void **state)
 	assert_close(B[4 + 3], 0.02, 0, 1e-15);
 }
 
+/* frame_parse on the shipped file's text loads what frame_load does. */
+static void test_frame_parse_text(void **state)
+{
+	(void)state;
+	struct rs_error err;
+	size_t len = 0, n = 0, m = 0;
+	char *text = rs_read_file("data/frames.csv", &len, &err);
+	assert_non_null(text);
+	struct frame_layout *a = frame_load("data/frames.csv", &n, &err), *b = frame_parse("data/frames.csv", text, len, &m, &err);
+	assert_non_null(a);
+	assert_non_null(b);
+	assert_int_equal(n, m);
+	assert_memory_equal(a, b, n * sizeof *a);
+	free(a);
+	free(b);
+	free(text);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_frame_parse_text),
 		cmocka_unit_test(test_layouts),     cmocka_unit_test(test_arm_rule),
 		cmocka_unit_test(test_inertia_known), cmocka_unit_test(test_inertia_full),
 		cmocka_unit_test(test_effectiveness),

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "testutil.h"
+#include "csvdb.h"
 #include "motor.h"
 
 #define KV_SI(rpm_per_v) ((rpm_per_v) * 2.0 * M_PI / 60.0)
@@ -223,12 +224,31 @@ static void test_bad_input(void **state)
 	remove(path);
 }
 
+/* motor_parse on the shipped file's text loads what motor_load does. */
+static void test_motor_parse_text(void **state)
+{
+	(void)state;
+	struct rs_error err;
+	size_t len = 0, n = 0, m = 0;
+	char *text = rs_read_file("motors.csv", &len, &err);
+	assert_non_null(text);
+	struct motor *a = motor_load("motors.csv", &n, &err), *b = motor_parse("motors.csv", text, len, &m, &err);
+	assert_non_null(a);
+	assert_non_null(b);
+	assert_int_equal(n, m);
+	assert_memory_equal(a, b, n * sizeof *a);
+	free(a);
+	free(b);
+	free(text);
+}
+
 int main(void)
 {
 	strcpy(tmpdir, "/tmp/rs_motor_XXXXXX");
 	if (!mkdtemp(tmpdir))
 		return 1;
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_motor_parse_text),
 		cmocka_unit_test(test_stall),          cmocka_unit_test(test_no_load),
 		cmocka_unit_test(test_torque_linear),  cmocka_unit_test(test_from_torque),
 		cmocka_unit_test(test_efficiency_peak), cmocka_unit_test(test_limits),

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "testutil.h"
+#include "csvdb.h"
 #include "planet.h"
 
 static struct planet *pl;
@@ -157,12 +158,31 @@ static void test_bad_input(void **state)
 	}
 }
 
+/* planet_parse on the shipped file's text loads what planet_load does. */
+static void test_planet_parse_text(void **state)
+{
+	(void)state;
+	struct rs_error err;
+	size_t len = 0, n = 0, m = 0;
+	char *text = rs_read_file("data/planets.csv", &len, &err);
+	assert_non_null(text);
+	struct planet *a = planet_load("data/planets.csv", &n, &err), *b = planet_parse("data/planets.csv", text, len, &m, &err);
+	assert_non_null(a);
+	assert_non_null(b);
+	assert_int_equal(n, m);
+	assert_memory_equal(a, b, n * sizeof *a);
+	free(a);
+	free(b);
+	free(text);
+}
+
 int main(void)
 {
 	strcpy(tmpdir, "/tmp/rs_planet_XXXXXX");
 	if (!mkdtemp(tmpdir))
 		return 1;
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_planet_parse_text),
 		cmocka_unit_test(test_earth_table),
 		cmocka_unit_test(test_earth_dT),
 		cmocka_unit_test(test_titan),

@@ -3,6 +3,7 @@
  * geometry, shared sections and warm-started evaluations, strict loading of
  * propellers.csv and geometry files. */
 #include "testutil.h"
+#include "csvdb.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -433,9 +434,66 @@ static void test_load_errors(void **state)
 	free(p);
 }
 
+/* prop_model_create_sections_text on a geometry file's text is the model of
+ * prop_model_create_sections on the file, bit for bit. */
+static void test_geometry_text(void **state)
+{
+	(void)state;
+	struct rs_error err;
+	struct prop_bemt_opts o;
+	struct prop p;
+	const char *ain, *aout;
+	size_t len = 0;
+	prop_bemt_opts_default(&o);
+	memset(&p, 0, sizeof p);
+	snprintf(p.id, sizeof p.id, "t");
+	p.diameter_m = 0.254;
+	p.pitch_m = 0.127;
+	p.blades = 2;
+	p.mass_kg = 0.02;
+	prop_section_ids(&p, &o, &ain, &aout);
+	struct airfoil *in = airfoil_load("data/airfoils", ain, &err), *out = airfoil_load("data/airfoils", aout, &err);
+	assert_non_null(in);
+	assert_non_null(out);
+	char *text = rs_read_file("data/props/apce_10x5_geom.csv", &len, &err);
+	assert_non_null(text);
+	struct prop_model *a = prop_model_create_sections_text(&p, "g.csv", text, len, in, out, NULL, &err);
+	snprintf(p.geometry, sizeof p.geometry, "data/props/apce_10x5_geom.csv");
+	struct prop_model *b = prop_model_create_sections(&p, in, out, NULL, &err);
+	assert_non_null(a);
+	assert_non_null(b);
+	struct atmosphere atm = {288.15, 101325, 1.225, 1.789e-5, 340.3, 9.80665};
+	struct prop_point pa, pb;
+	assert_int_equal(prop_eval(a, &atm, 6000, 2, &pa), RS_OK);
+	assert_int_equal(prop_eval(b, &atm, 6000, 2, &pb), RS_OK);
+	assert_true(pa.thrust_N == pb.thrust_N && pa.torque_Nm == pb.torque_Nm);
+	prop_model_free(a);
+	prop_model_free(b);
+	/* the checks of a geometry file: at least 3 stations */
+	static const char two[] = "r_R,c_R,beta_deg\n0.5,0.1,20\n0.9,0.1,10\n";
+	assert_null(prop_model_create_sections_text(&p, "g.csv", two, strlen(two), in, out, NULL, &err));
+	assert_non_null(strstr(err.msg, "at least 3 stations"));
+	/* and the database loader from text */
+	size_t n = 0, m = 0;
+	char *db = rs_read_file("propellers.csv", &len, &err);
+	assert_non_null(db);
+	struct prop *pl = prop_load("propellers.csv", &n, &err), *pt = prop_parse("propellers.csv", db, len, &m, &err);
+	assert_non_null(pl);
+	assert_non_null(pt);
+	assert_int_equal(n, m);
+	assert_memory_equal(pl, pt, n * sizeof *pl);
+	free(pl);
+	free(pt);
+	free(db);
+	free(text);
+	airfoil_free(in);
+	airfoil_free(out);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_geometry_text),
 		cmocka_unit_test(test_table),
 		cmocka_unit_test(test_figure_of_merit),
 		cmocka_unit_test(test_density_scaling),

@@ -29,6 +29,12 @@ mk geometry; printf '\000' > "$out/corpus/geometry/p0"; cat data/airfoils/naca44
 printf '\001' > "$out/corpus/geometry/g1"; cat data/props/apce_10x5_geom.csv >> "$out/corpus/geometry/g1"
 mk ini; cp data/missions/*.ini "$out/corpus/ini/"
 mk space; cp data/missions/sweep-*.ini "$out/corpus/space/"
+# A 16 MiB quarantine for freed memory (ASan's default is 256 MiB): an input
+# of 4 KiB allocates far less, so a use after free within an input, or
+# within the next few hundred, is still caught, while recycling a quarantine
+# that large (fresh pages, page faults) cost up to half of each run.
+ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16}
+export ASAN_OPTIONS
 status=0
 for h in csv units geometry ini space; do
   $cc $cflags $san -fsanitize=fuzzer "fuzz/fuzz_$h.c" $out/obj/*.o $libs -o "$out/fuzz_$h"

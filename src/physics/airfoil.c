@@ -142,12 +142,12 @@ static void polar_finish(struct polar *p, double cdmax, enum airfoil_viterna_sta
 	viterna_fit(-p->alpha[0], -p->cl[0], p->cd[0], cdmax, &p->a1n, &p->a2n, &p->b1n, &p->b2n);
 }
 
-static enum rs_status load_polar(const char *path, double re, double cdmax,
-				 enum airfoil_viterna_start vs, struct polar *p,
-				 struct rs_error *err)
+/* One polar from its table t (path names it in messages); t is freed. */
+static enum rs_status polar_from_table(struct csvdb *t, const char *path, double re, double cdmax,
+				       enum airfoil_viterna_start vs, struct polar *p,
+				       struct rs_error *err)
 {
 	enum rs_status st = RS_OK;
-	struct csvdb *t = csvdb_read(path, err);
 	if (!t)
 		return err ? err->status : RS_EIO;
 	int ca = csvdb_col(t, "alpha_deg", true, err);
@@ -197,10 +197,48 @@ done:
 	return st;
 }
 
+static enum rs_status load_polar(const char *path, double re, double cdmax,
+				 enum airfoil_viterna_start vs, struct polar *p,
+				 struct rs_error *err)
+{
+	return polar_from_table(csvdb_read(path, err), path, re, cdmax, vs, p, err);
+}
+
 static int cmp_polar(const void *a, const void *b)
 {
 	double x = ((const struct polar *)a)->re, y = ((const struct polar *)b)->re;
 	return (x > y) - (x < y);
+}
+
+struct airfoil *airfoil_parse_polar(const char *id, const char *path, const char *text, size_t len,
+				    double re, const struct airfoil_opts *opts, struct rs_error *err)
+{
+	struct airfoil_opts o;
+	struct airfoil *af = calloc(1, sizeof *af);
+	if (opts)
+		o = *opts;
+	else
+		airfoil_opts_default(&o);
+	if (!af || !(af->p = calloc(1, sizeof *af->p)) || !(af->logre = malloc(sizeof *af->logre))) {
+		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
+		goto fail;
+	}
+	snprintf(af->id, sizeof af->id, "%s", id);
+	af->cd_max = o.cd_max > 0.5 ? o.cd_max : AIRFOIL_CD_MAX_DEFAULT;
+	af->low_re = o.low_re;
+	if (!(re >= 1e3 && re <= 1e8)) {
+		rs_error_set(err, RS_EINVAL, path, 0, 0, "Reynolds number %g outside [1e3, 1e8]", re);
+		goto fail;
+	}
+	af->np = 1; /* so that a failed polar's arrays are freed */
+	if (polar_from_table(csvdb_parse(path, text, len, err), path, re, af->cd_max, o.viterna_start,
+			     &af->p[0], err))
+		goto fail;
+	af->logre[0] = log(re);
+	return af;
+fail:
+	airfoil_free(af);
+	return NULL;
 }
 
 struct airfoil *airfoil_load(const char *dir, const char *id, struct rs_error *err)

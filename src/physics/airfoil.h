@@ -9,6 +9,7 @@
 #define RS_AIRFOIL_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "error.h"
 
@@ -44,6 +45,12 @@ struct airfoil *airfoil_load(const char *dir, const char *id, struct rs_error *e
 /* The same with explicit options (NULL = defaults). */
 struct airfoil *airfoil_load_opts(const char *dir, const char *id,
 				  const struct airfoil_opts *opts, struct rs_error *err);
+/* An airfoil of one polar at chord Reynolds number re (1e3..1e8), from the
+ * CSV text of a polar file in memory (alpha_deg,cl,cd: the checks and the
+ * extrapolation of airfoil_load); path names it in messages. opts NULL =
+ * defaults. */
+struct airfoil *airfoil_parse_polar(const char *id, const char *path, const char *text, size_t len,
+				    double re, const struct airfoil_opts *opts, struct rs_error *err);
 void airfoil_opts_default(struct airfoil_opts *opts);
 void airfoil_free(struct airfoil *af);
 const char *airfoil_id(const struct airfoil *af);

@@ -171,7 +171,8 @@ static enum rs_status load_row(const struct csvdb *t, size_t i, const int *c, st
 	return RS_OK;
 }
 
-struct motor *motor_load(const char *path, size_t *n, struct rs_error *err)
+/* The table t (named path) as motor_load reads it; t is freed. */
+static struct motor *motor_from_table(struct csvdb *t, const char *path, size_t *n, struct rs_error *err)
 {
 	static const char *const names[] = {
 		"id", "manufacturer", "model", "kv_rpm_per_v", "rm_ohm", "io_a",
@@ -182,7 +183,6 @@ struct motor *motor_load(const char *path, size_t *n, struct rs_error *err)
 	int c[sizeof names / sizeof names[0]];
 	struct motor *m = NULL;
 	*n = 0;
-	struct csvdb *t = csvdb_read(path, err);
 	if (!t)
 		return NULL;
 	for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
@@ -208,6 +208,16 @@ fail:
 	free(m);
 	csvdb_free(t);
 	return NULL;
+}
+
+struct motor *motor_load(const char *path, size_t *n, struct rs_error *err)
+{
+	return motor_from_table(csvdb_read(path, err), path, n, err);
+}
+
+struct motor *motor_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err)
+{
+	return motor_from_table(csvdb_parse(path, text, len, err), path, n, err);
 }
 
 const struct motor *motor_find(const struct motor *m, size_t n, const char *id)

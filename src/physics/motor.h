@@ -98,6 +98,9 @@ unsigned motor_over_limits(const struct motor *m, const struct motor_op *op);
 
 /* Load motors.csv. Returns a malloc'd array of *n motors, or NULL. */
 struct motor *motor_load(const char *path, size_t *n, struct rs_error *err);
+/* The same from the file's text in memory (len bytes); path names it in
+ * messages. */
+struct motor *motor_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err);
 const struct motor *motor_find(const struct motor *m, size_t n, const char *id);
 
 #endif

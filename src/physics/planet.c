@@ -70,9 +70,9 @@ cold:
 			    pl->id, alt_m, dT_K);
 }
 
-struct planet *planet_load(const char *path, size_t *n, struct rs_error *err)
+/* The table t (named path) as planet_load reads it; t is freed. */
+static struct planet *planet_from_table(struct csvdb *t, const char *path, size_t *n, struct rs_error *err)
 {
-	struct csvdb *t = csvdb_read(path, err);
 	struct planet *pl = NULL;
 	*n = 0;
 	if (!t)
@@ -132,6 +132,16 @@ fail:
 	free(pl);
 	csvdb_free(t);
 	return NULL;
+}
+
+struct planet *planet_load(const char *path, size_t *n, struct rs_error *err)
+{
+	return planet_from_table(csvdb_read(path, err), path, n, err);
+}
+
+struct planet *planet_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err)
+{
+	return planet_from_table(csvdb_parse(path, text, len, err), path, n, err);
 }
 
 const struct planet *planet_find(const struct planet *pl, size_t n, const char *id)

@@ -51,6 +51,9 @@ enum rs_status planet_atmosphere(const struct planet *pl, double alt_m, double d
 
 /* Load data/planets.csv. Returns a malloc'd array of *n planets, or NULL. */
 struct planet *planet_load(const char *path, size_t *n, struct rs_error *err);
+/* The same from the file's text in memory (len bytes); path names it in
+ * messages. */
+struct planet *planet_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err);
 const struct planet *planet_find(const struct planet *pl, size_t n, const char *id);
 
 #endif

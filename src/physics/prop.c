@@ -201,10 +201,10 @@ static void dirname_of(const char *path, char *dir, size_t size)
 		snprintf(dir, size, "%.*s", (int)(slash - path), path);
 }
 
-struct prop *prop_load(const char *path, size_t *n, struct rs_error *err)
+/* The table t (named path) as prop_load reads it; t is freed. */
+static struct prop *prop_from_table(struct csvdb *t, const char *path, size_t *n, struct rs_error *err)
 {
 	struct prop *ps = NULL;
-	struct csvdb *t = csvdb_read(path, err);
 	char dir[512];
 	*n = 0;
 	if (!t)
@@ -297,6 +297,16 @@ fail:
 	return NULL;
 }
 
+struct prop *prop_load(const char *path, size_t *n, struct rs_error *err)
+{
+	return prop_from_table(csvdb_read(path, err), path, n, err);
+}
+
+struct prop *prop_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err)
+{
+	return prop_from_table(csvdb_parse(path, text, len, err), path, n, err);
+}
+
 const struct prop *prop_find(const struct prop *p, size_t n, const char *id)
 {
 	for (size_t i = 0; i < n; i++)
@@ -305,16 +315,13 @@ const struct prop *prop_find(const struct prop *p, size_t n, const char *id)
 	return NULL;
 }
 
-/* Geometry file r_R,c_R,beta_deg: r_R increasing in (0, 1], c_R > 0,
+/* Geometry table r_R,c_R,beta_deg: r_R increasing in (0, 1], c_R > 0,
  * beta in -30..90 deg, at least 3 stations. Arrays malloc'd. */
-static enum rs_status geom_load(const char *path, size_t *n, double **r, double **c,
-				double **beta, struct rs_error *err)
+static enum rs_status geom_from_table(const struct csvdb *t, const char *path, size_t *n, double **r,
+				      double **c, double **beta, struct rs_error *err)
 {
 	enum rs_status st = RS_OK;
-	struct csvdb *t = csvdb_read(path, err);
 	*r = *c = *beta = NULL;
-	if (!t)
-		return err ? err->status : RS_EIO;
 	int cr = csvdb_col(t, "r_R", true, err);
 	int cc = cr < 0 ? -1 : csvdb_col(t, "c_R", true, err);
 	int cb = cc < 0 ? -1 : csvdb_col(t, "beta_deg", true, err);
@@ -351,13 +358,25 @@ static enum rs_status geom_load(const char *path, size_t *n, double **r, double 
 	}
 	*n = m;
 done:
-	csvdb_free(t);
 	if (st) {
 		free(*r);
 		free(*c);
 		free(*beta);
 		*r = *c = *beta = NULL;
 	}
+	return st;
+}
+
+/* The geometry file at path (geom_from_table). */
+static enum rs_status geom_load(const char *path, size_t *n, double **r, double **c,
+				double **beta, struct rs_error *err)
+{
+	struct csvdb *t = csvdb_read(path, err);
+	*r = *c = *beta = NULL;
+	if (!t)
+		return err ? err->status : RS_EIO;
+	enum rs_status st = geom_from_table(t, path, n, r, c, beta, err);
+	csvdb_free(t);
 	return st;
 }
 
@@ -812,10 +831,13 @@ void prop_section_ids(const struct prop *p, const struct prop_bemt_opts *o, cons
 
 /* A model of p: its sections loaded from airfoil_dir, or (af_in set) the
  * caller's, borrowed. */
+/* geom, when not NULL, is the blade geometry table (named gpath) in place
+ * of p->geometry's file. */
 static struct prop_model *model_create(const struct prop *p, const char *kind,
 				       const char *airfoil_dir, const struct airfoil *af_in,
 				       const struct airfoil *af_out,
-				       const struct prop_bemt_opts *opts, struct rs_error *err)
+				       const struct prop_bemt_opts *opts, const struct csvdb *geom,
+				       const char *gpath, struct rs_error *err)
 {
 	size_t ng = 0;
 	double *gr = NULL, *gc = NULL, *gb = NULL;
@@ -843,7 +865,10 @@ static struct prop_model *model_create(const struct prop *p, const char *kind,
 	m->D = p->diameter_m;
 	m->R = 0.5 * p->diameter_m;
 	m->B = p->blades;
-	if (p->geometry[0]) {
+	if (geom) {
+		if (geom_from_table(geom, gpath, &ng, &gr, &gc, &gb, err))
+			goto fail;
+	} else if (p->geometry[0]) {
 		if (geom_load(p->geometry, &ng, &gr, &gc, &gb, err))
 			goto fail;
 	} else {
@@ -921,7 +946,7 @@ struct prop_model *prop_model_create_opts(const struct prop *p, const char *kind
 					  const struct prop_bemt_opts *opts,
 					  struct rs_error *err)
 {
-	return model_create(p, kind, airfoil_dir, NULL, NULL, opts, err);
+	return model_create(p, kind, airfoil_dir, NULL, NULL, opts, NULL, NULL, err);
 }
 
 struct prop_model *prop_model_create_sections(const struct prop *p,
@@ -934,7 +959,26 @@ struct prop_model *prop_model_create_sections(const struct prop *p,
 		rs_error_set(err, RS_EINVAL, NULL, 0, 0, "prop %s: no sections given", p->id);
 		return NULL;
 	}
-	return model_create(p, "bemt", NULL, inner, outer, opts, err);
+	return model_create(p, "bemt", NULL, inner, outer, opts, NULL, NULL, err);
+}
+
+struct prop_model *prop_model_create_sections_text(const struct prop *p, const char *path,
+						   const char *text, size_t len,
+						   const struct airfoil *inner,
+						   const struct airfoil *outer,
+						   const struct prop_bemt_opts *opts,
+						   struct rs_error *err)
+{
+	if (!inner || !outer) {
+		rs_error_set(err, RS_EINVAL, NULL, 0, 0, "prop %s: no sections given", p->id);
+		return NULL;
+	}
+	struct csvdb *t = csvdb_parse(path, text, len, err);
+	if (!t)
+		return NULL;
+	struct prop_model *m = model_create(p, "bemt", NULL, inner, outer, opts, t, path, err);
+	csvdb_free(t);
+	return m;
 }
 
 static enum rs_status eval_any(const struct prop_model *m, const struct atmosphere *atm,

@@ -125,6 +125,16 @@ struct prop_model *prop_model_create_sections(const struct prop *p,
 					      const struct prop_bemt_opts *opts,
 					      struct rs_error *err);
 
+/* prop_model_create_sections() with the blade geometry from CSV text in
+ * memory (r_R,c_R,beta_deg: what the file p->geometry names holds, with the
+ * same checks) in place of that file; path names the text in messages. */
+struct prop_model *prop_model_create_sections_text(const struct prop *p, const char *path,
+						   const char *text, size_t len,
+						   const struct airfoil *inner,
+						   const struct airfoil *outer,
+						   const struct prop_bemt_opts *opts,
+						   struct rs_error *err);
+
 /* Blade geometry of a model (r/R, c/R, beta in rad at the element midpoints);
  * returns the element count, 0 for models without blade elements. */
 int prop_model_geometry(const struct prop_model *m, const double **r_R,
@@ -181,6 +191,9 @@ double prop_mass_estimate_kg(double diameter_m);
 /* Load propellers.csv; relative geometry paths are resolved against the
  * folder of the file. Masses missing in the file come from the rule in prop.c. */
 struct prop *prop_load(const char *path, size_t *n, struct rs_error *err);
+/* The same from the file's text in memory (len bytes); path names it in
+ * messages and relative geometry paths resolve against its folder. */
+struct prop *prop_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err);
 const struct prop *prop_find(const struct prop *p, size_t n, const char *id);
 
 /* A model instance for one propeller: reads its geometry (or generates it)

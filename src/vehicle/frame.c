@@ -63,11 +63,11 @@ static int count_arms(const struct frame_layout *l)
 	return arms;
 }
 
-struct frame_layout *frame_load(const char *path, size_t *n, struct rs_error *err)
+/* The table t (named path) as frame_load reads it; t is freed. */
+static struct frame_layout *frame_from_table(struct csvdb *t, const char *path, size_t *n, struct rs_error *err)
 {
 	struct frame_layout *out = NULL;
 	size_t nl = 0;
-	struct csvdb *t = csvdb_read(path, err);
 	if (!t)
 		return NULL;
 	int c_lay = csvdb_col(t, "layout", true, err), c_rot = -1, c_az = -1, c_arm = -1, c_h = -1,
@@ -152,6 +152,16 @@ fail:
 	free(out);
 	csvdb_free(t);
 	return NULL;
+}
+
+struct frame_layout *frame_load(const char *path, size_t *n, struct rs_error *err)
+{
+	return frame_from_table(csvdb_read(path, err), path, n, err);
+}
+
+struct frame_layout *frame_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err)
+{
+	return frame_from_table(csvdb_parse(path, text, len, err), path, n, err);
 }
 
 const struct frame_layout *frame_find(const struct frame_layout *l, size_t n, const char *id)

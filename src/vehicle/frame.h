@@ -40,6 +40,9 @@ struct frame_layout {
 };
 
 struct frame_layout *frame_load(const char *path, size_t *n, struct rs_error *err);
+/* The same from the file's text in memory (len bytes); path names it in
+ * messages. */
+struct frame_layout *frame_parse(const char *path, const char *text, size_t len, size_t *n, struct rs_error *err);
 const struct frame_layout *frame_find(const struct frame_layout *l, size_t n, const char *id);
 /* Set the spins from a pattern of P and N, rotor 1 first ("PPNNPN"). */
 enum rs_status frame_set_spins(struct frame_layout *l, const char *pattern, struct rs_error *err);
