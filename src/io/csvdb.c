@@ -3,15 +3,22 @@
 
 #include <csv.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 struct csvdb {
 	char *path;
-	char **fields;     /* all fields of all records, header first */
+	char **fields;     /* all fields of all records, header first (into text) */
 	size_t nfields, capfields;
+	char *text;        /* every field, NUL-terminated, one after another: one
+			    * allocation for the table, not one per field */
+	size_t ntext, captext;
+	size_t *off;       /* while parsing: each field's offset in text (which moves) */
 	size_t *rec_start; /* index into fields of each record's first field */
 	size_t *rec_len;   /* fields in each record */
 	long *rec_line;    /* physical line each record starts on */
@@ -70,16 +77,16 @@ static void on_field(void *s, size_t len, void *data)
 			return;
 		}
 	}
-	char *f = malloc(len + 1);
-	if (!f || !grow((void **)&t->fields, &t->capfields, t->nfields + 1, sizeof *t->fields)) {
-		free(f);
+	if (!grow((void **)&t->text, &t->captext, t->ntext + len + 1, 1) ||
+	    !grow((void **)&t->off, &t->capfields, t->nfields + 1, sizeof *t->off)) {
 		t->oom = true;
 		return;
 	}
 	if (len)
-		memcpy(f, s, len);
-	f[len] = '\0';
-	t->fields[t->nfields++] = f;
+		memcpy(t->text + t->ntext, s, len);
+	t->text[t->ntext + len] = '\0';
+	t->off[t->nfields++] = t->ntext;
+	t->ntext += len + 1;
 	t->rec_len[t->nrec - 1]++;
 	t->cur_nf++;
 }
@@ -95,9 +102,9 @@ void csvdb_free(struct csvdb *t)
 {
 	if (!t)
 		return;
-	for (size_t i = 0; i < t->nfields; i++)
-		free(t->fields[i]);
 	free(t->fields);
+	free(t->text);
+	free(t->off);
 	free(t->rec_start);
 	free(t->rec_len);
 	free(t->rec_line);
@@ -107,51 +114,66 @@ void csvdb_free(struct csvdb *t)
 
 char *rs_read_file(const char *path, size_t *len, struct rs_error *err)
 {
-	FILE *f = fopen(path, "rb");
+	/* POSIX read(2), not stdio: no FILE and no second buffer per file */
+	int fd = open(path, O_RDONLY);
 	char *buf = NULL;
-	size_t n = 0, cap = 0;
-	if (!f) {
+	size_t n = 0, cap = 0, room = 4096;
+	struct stat st;
+	if (fd < 0) {
 		rs_error_set(err, RS_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
 		return NULL;
 	}
+	/* A regular file's size, plus one byte to see the end and one for the
+	 * NUL, is read in one call; other files grow by doubling. */
+	if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0)
+		room = (size_t)st.st_size + 2;
 	for (;;) {
-		if (!grow((void **)&buf, &cap, n + 65536, 1)) {
+		if (!grow((void **)&buf, &cap, n + room, 1)) {
 			rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 			goto fail;
 		}
-		size_t k = fread(buf + n, 1, cap - n, f);
-		n += k;
+		ssize_t k = read(fd, buf + n, cap - n - 1); /* room for the NUL */
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k < 0) {
+			rs_error_set(err, RS_EIO, path, 0, 0, "read error: %s", strerror(errno));
+			goto fail;
+		}
 		if (k == 0)
 			break;
+		n += (size_t)k;
+		room = n + 1 < cap ? 1 : 4096; /* the size was right: one more read sees the end */
 	}
-	if (ferror(f)) {
-		rs_error_set(err, RS_EIO, path, 0, 0, "read error: %s", strerror(errno));
-		goto fail;
-	}
-	fclose(f);
-	buf[n] = '\0'; /* the last read found room and filled none of it */
+	close(fd);
+	buf[n] = '\0';
 	*len = n;
 	return buf;
 fail:
 	free(buf);
-	fclose(f);
+	close(fd);
 	return NULL;
 }
 
 struct csvdb *csvdb_read(const char *path, struct rs_error *err)
 {
+	size_t len = 0;
+	char *buf = rs_read_file(path, &len, err);
+	if (!buf)
+		return NULL;
+	struct csvdb *t = csvdb_parse(path, buf, len, err);
+	free(buf);
+	return t;
+}
+
+struct csvdb *csvdb_parse(const char *path, const char *buf, size_t len, struct rs_error *err)
+{
 	struct csv_parser p;
 	bool parser_ready = false;
-	size_t len = 0;
-	char *buf = NULL;
 	struct csvdb *t = calloc(1, sizeof *t);
 	if (!t || !(t->path = strdup(path))) {
 		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 		goto fail;
 	}
-	buf = rs_read_file(path, &len, err);
-	if (!buf)
-		goto fail;
 	if (memchr(buf, '\0', len)) {
 		rs_error_set(err, RS_EINVAL, path, 0, 0, "not a text file (contains a NUL byte)");
 		goto fail;
@@ -191,6 +213,15 @@ struct csvdb *csvdb_read(const char *path, struct rs_error *err)
 		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
 		goto fail;
 	}
+	/* Offsets into text become pointers once it no longer moves. */
+	if (t->nfields && !(t->fields = malloc(t->nfields * sizeof *t->fields))) {
+		rs_error_set(err, RS_ENOMEM, path, 0, 0, "out of memory");
+		goto fail;
+	}
+	for (size_t i = 0; i < t->nfields; i++)
+		t->fields[i] = t->text + t->off[i];
+	free(t->off);
+	t->off = NULL;
 	/* The header's names must be unique and non-empty. */
 	for (size_t i = 0; t->nrec > 0 && i < t->rec_len[0]; i++) {
 		const char *a = t->fields[i];
@@ -215,12 +246,10 @@ struct csvdb *csvdb_read(const char *path, struct rs_error *err)
 			goto fail;
 		}
 	csv_free(&p);
-	free(buf);
 	return t;
 fail:
 	if (parser_ready)
 		csv_free(&p);
-	free(buf);
 	csvdb_free(t);
 	return NULL;
 }
