@@ -118,6 +118,15 @@ static void result_init(struct eval_result *r)
 
 /* ---- stage 1 ------------------------------------------------------------- */
 
+void eval_static_full(const struct motor *m, const struct eval_env *e, int ns, struct eval_static *out)
+{
+	struct rotor rot = {.prop = e->prop, .model = e->pm, .motor = m};
+	struct rotor_op op;
+	out->st = rotor_at_throttle(&rot, &e->atm, ns * battery_cell_ocv(DESIGN_SOC_NOMINAL), 1.0, 0, &op, NULL);
+	out->thrust_N = out->st == RS_OK ? op.thrust_N : (double)NAN;
+	out->motor_current_a = out->st == RS_OK ? op.motor_current_a : (double)NAN;
+}
+
 void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, struct eval_result *r)
 {
 	const struct motor *m = c->motor;
@@ -155,15 +164,18 @@ void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, 
 	}
 	/* Static thrust bound: full throttle on the mid-charge open-circuit
 	 * voltage with no sag and no ESC resistance (both only lower it). */
-	struct rotor rot = {.prop = p, .model = c->env->pm, .motor = m};
-	struct rotor_op op;
-	double v = r->ns * battery_cell_ocv(DESIGN_SOC_NOMINAL);
-	if (rotor_at_throttle(&rot, &c->env->atm, v, 1.0, 0, &op, NULL) != RS_OK) {
+	struct eval_static full;
+	if (c->stat)
+		full = *c->stat;
+	else
+		eval_static_full(m, c->env, r->ns, &full);
+	if (full.st != RS_OK) {
 		reject(r, EVAL_ERROR, "stage 1: no torque balance at full throttle");
 		return;
 	}
+	double v = r->ns * battery_cell_ocv(DESIGN_SOC_NOMINAL);
 	double w = low * c->env->atm.g_mps2;
-	r->static_tw_bound = l->n * op.thrust_N / w;
+	r->static_tw_bound = l->n * full.thrust_N / w;
 	double need = fmax(1.0, lim->min_thrust_to_weight);
 	if (r->static_tw_bound < need) {
 		reject(r, EVAL_STATIC_THRUST, "static thrust-to-weight at most %.2f, %.2f needed",
@@ -175,15 +187,15 @@ void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, 
 	 * (P_av / v over-states the avionics current, which only lowers the
 	 * bound further); full throttle there behind the largest ESC resistance
 	 * (the smallest rating) gives a lower bound of the current. */
-	if (lim->current_limits && isfinite(m->max_current_a) && op.motor_current_a > m->max_current_a) {
+	if (lim->current_limits && isfinite(m->max_current_a) && full.motor_current_a > m->max_current_a) {
 		struct pack pk;
 		struct esc small;
 		if (battery_pack(c->battery, c->cells, c->parallel, DESIGN_USABLE_FRACTION, &pk, NULL) != RS_OK)
 			return;
 		esc_size(0, &small);
-		double v_low = v - pk.r_ohm * (l->n * op.motor_current_a + DESIGN_AVIONICS_W / (0.5 * v));
+		double v_low = v - pk.r_ohm * (l->n * full.motor_current_a + DESIGN_AVIONICS_W / (0.5 * v));
 		struct rotor_op lo;
-		rot.esc = small;
+		struct rotor rot = {.prop = p, .model = c->env->pm, .motor = m, .esc = small};
 		if (v_low > 0.05 * v && rotor_at_throttle(&rot, &c->env->atm, v_low, 1.0, 0, &lo, NULL) == RS_OK &&
 		    lo.motor_current_a > m->max_current_a)
 			reject(r, EVAL_MOTOR_CURRENT, "motor at least %.1f A at full throttle, rated %.1f A",

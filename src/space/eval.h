@@ -66,6 +66,16 @@ struct eval_limits {
 
 void eval_limits_default(struct eval_limits *l);
 
+/* Stage 1's full throttle on the mid-charge open-circuit voltage with no sag
+ * and no ESC: a function of the motor, the env and the cell count alone, so
+ * a sweep solves it once for all the batteries and layouts that share them
+ * (eval_static_full; st != RS_OK when there is no torque balance). */
+struct eval_static {
+	enum rs_status st;
+	double thrust_N, motor_current_a;
+};
+void eval_static_full(const struct motor *m, const struct eval_env *e, int ns, struct eval_static *out);
+
 struct eval_candidate {
 	const struct frame_layout *layout;
 	const struct motor *motor;
@@ -76,6 +86,7 @@ struct eval_candidate {
 	const struct eval_env *env;    /* prop, planet, altitude */
 	const struct eval_env *const *group; /* every env of the same vehicle (ESC sizing) */
 	int ngroup;
+	const struct eval_static *stat; /* eval_static_full of this motor, env and pack, or NULL */
 };
 
 enum eval_reason {

@@ -36,7 +36,58 @@ void sweep_free(struct sweep *w)
 			free(w->par[i].e);
 	free(w->par);
 	free(w->checks);
+	free(w->stat);
 	free(w);
+}
+
+/* The cell counts the space can put in series: the cells list, the
+ * batteries' own for 0. */
+static void static_slots(struct sweep *w)
+{
+	const struct sweep_space *s = &w->s;
+	for (int k = 0; k <= 30; k++)
+		w->ns_slot[k] = -1;
+	w->nslot = 0;
+	for (size_t c = 0; c < s->ncells; c++)
+		for (size_t b = 0; b < s->nbattery; b++) {
+			int ns = s->cells[c] > 0 ? s->cells[c] : s->batteries[b]->cells;
+			if (ns >= 1 && ns <= 30 && w->ns_slot[ns] < 0)
+				w->ns_slot[ns] = w->nslot++;
+			if (s->cells[c] > 0)
+				break;
+		}
+}
+
+/* Stage 1's full throttle for every motor, env and cell count, in
+ * parallel (each entry is what eval_stage1 would solve itself). Entries a
+ * candidate cannot reach (the pack outside the motor's cell range, the prop
+ * above its size limit: stage 1 rejects those first) are not solved. */
+static bool sweep_static(struct sweep *w, int threads)
+{
+	static_slots(w);
+	size_t ne = w->s.nprop * w->G, per_motor = ne * (size_t)w->nslot;
+	w->stat = calloc(w->s.nmotor * per_motor + 1, sizeof *w->stat);
+	if (!w->stat)
+		return false;
+	long total = (long)(w->s.nmotor * ne);
+	(void)threads;
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads > 0 ? threads : 1)
+	for (long k = 0; k < total; k++) {
+		const struct motor *m = w->s.motors[(size_t)k / ne];
+		const struct eval_env *e = &w->envs[(size_t)k % ne];
+		bool size_ok = !isfinite(m->prop_max_m) || e->prop->diameter_m <= m->prop_max_m * 1.0001;
+		for (int ns = 1; ns <= 30; ns++) {
+			int slot = w->ns_slot[ns];
+			if (slot < 0)
+				continue;
+			struct eval_static *out = &w->stat[(size_t)k * (size_t)w->nslot + (size_t)slot];
+			if (!size_ok || (m->cells_min > 0 && (ns < m->cells_min || ns > m->cells_max)))
+				out->st = RS_EINVAL; /* never asked for */
+			else
+				eval_static_full(m, e, ns, out);
+		}
+	}
+	return true;
 }
 
 struct sweep *sweep_create(const struct sweep_space *s, const struct rs_db *db, int threads,
@@ -101,6 +152,8 @@ struct sweep *sweep_create(const struct sweep_space *s, const struct rs_db *db, 
 		sweep_free(w);
 		return NULL;
 	}
+	if (!sweep_static(w, threads))
+		goto nomem;
 	return w;
 nomem:
 	rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");

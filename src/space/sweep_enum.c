@@ -58,4 +58,8 @@ void sweep_candidate(const struct sweep *w, uint64_t index, struct eval_candidat
 	c->env = w->envp[g + d.altitude * s->nplanet + d.planet];
 	c->group = w->envp + g;
 	c->ngroup = (int)w->G;
+	int ns = c->cells > 0 ? c->cells : c->battery->cells;
+	int slot = w->stat && ns >= 1 && ns <= 30 ? w->ns_slot[ns] : -1;
+	size_t env = g + d.altitude * s->nplanet + d.planet;
+	c->stat = slot >= 0 ? &w->stat[(d.motor * s->nprop * w->G + env) * (size_t)w->nslot + (size_t)slot] : NULL;
 }

@@ -36,6 +36,10 @@ struct sweep {
 	struct sweep_check *checks;     /* sweep_run_checks */
 	size_t nchecks;
 	enum sweep_objective check_obj;
+	/* stage 1's full throttle, solved once (sweep_static): [motor][env][slot]
+	 * with slot = ns_slot[cells in series] */
+	struct eval_static *stat;
+	int ns_slot[31], nslot;
 };
 
 /* A candidate's member in its vehicle group (altitude x planet). */
