@@ -71,3 +71,34 @@ enum rs_status root_brent(root_fn f, void *ctx, double a, double b, double fa, d
 	*x = b;
 	return RS_ESOLVE;
 }
+
+bool root_bracket_near(root_fn f, void *ctx, double g, double delta, double lo, double hi, bool increasing,
+		       double *a, double *b, double *fa, double *fb)
+{
+	if (!(g > lo && g < hi) || !(delta > 0))
+		return false;
+	double x0 = fmax(lo, g * (1 - delta)), x1 = fmin(hi, g * (1 + delta));
+	double f0 = f(x0, ctx), f1 = f(x1, ctx);
+	for (int k = 0; k < 4 && isfinite(f0) && isfinite(f1); k++) {
+		if ((f0 <= 0) != (f1 <= 0) || f0 == 0 || f1 == 0) {
+			*a = x0, *b = x1, *fa = f0, *fb = f1;
+			return true;
+		}
+		bool above = (f1 < 0) == increasing; /* both short of the root: it lies above x1 */
+		delta *= 2;
+		if (above) {
+			if (x1 >= hi)
+				return false;
+			x0 = x1, f0 = f1;
+			x1 = fmin(hi, g * (1 + delta));
+			f1 = f(x1, ctx);
+		} else {
+			if (x0 <= lo)
+				return false;
+			x1 = x0, f1 = f0;
+			x0 = fmax(lo, g * (1 - delta));
+			f0 = f(x0, ctx);
+		}
+	}
+	return false;
+}

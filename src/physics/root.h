@@ -3,6 +3,8 @@
 #ifndef RS_ROOT_H
 #define RS_ROOT_H
 
+#include <stdbool.h>
+
 #include "error.h"
 
 typedef double (*root_fn)(double x, void *ctx);
@@ -12,5 +14,13 @@ typedef double (*root_fn)(double x, void *ctx);
  * bracketed, RS_ESOLVE after maxit iterations (x holds the best point). */
 enum rs_status root_brent(root_fn f, void *ctx, double a, double b, double fa, double fb,
 			  double xtol, double rtol, int maxit, double *x);
+
+/* A bracket of the root of f, monotone on [lo, hi] (rising when
+ * increasing), near the guess g: g (1 -+ delta) clipped to [lo, hi], moved
+ * towards the sign change with delta doubled, at most 4 times. True with
+ * a < b, fa = f(a), fb = f(b) of opposite signs (or one of them 0); false
+ * when not found that way (the caller brackets [lo, hi] itself). */
+bool root_bracket_near(root_fn f, void *ctx, double g, double delta, double lo, double hi, bool increasing,
+		       double *a, double *b, double *fa, double *fb);
 
 #endif

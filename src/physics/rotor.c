@@ -125,12 +125,26 @@ enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere 
 }
 
 /* The speed at which the prop gives thrust_N, or RS_ERANGE above omega_max. */
+/* Bracket half-width around a guessed speed (doubled while the root is
+ * outside, root_bracket_near). */
+#define GUESS_DELTA 0.02
+
+/* The speed at which the prop gives thrust_N, or RS_ERANGE above omega_max;
+ * a finite omega_guess (> 0) is where the root is looked for first. */
 static enum rs_status speed_for_thrust(const struct rotor *r, const struct atmosphere *atm,
-				       double thrust_N, double v_axial, double omega_max,
+				       double thrust_N, double v_axial, double omega_max, double omega_guess,
 				       double *omega, struct rs_error *err)
 {
 	struct speed_ctx c = {r, atm, 0, 0, v_axial, thrust_N, RS_OK};
-	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S;
+	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S, a, b, fa, fb;
+	/* near the guess: thrust short at a, reached at b (so it is reached
+	 * below omega_max and not at the lowest speed) */
+	if (omega_guess > 0 && root_bracket_near(thrust_error, &c, omega_guess, GUESS_DELTA, lo, omega_max, true, &a,
+						 &b, &fa, &fb) && fa < 0 && fb >= 0) {
+		if (root_brent(thrust_error, &c, a, b, fa, fb, 1e-12, 1e-13, 200, omega) != RS_OK)
+			return rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "rotor: thrust solve did not converge");
+		return RS_OK;
+	}
 	double flo = thrust_error(lo, &c), fhi = thrust_error(omega_max, &c);
 	if (!(fhi >= 0))
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
@@ -162,7 +176,7 @@ enum rs_status rotor_for_thrust(const struct rotor *r, const struct atmosphere *
 {
 	double omega;
 	enum rs_status st = speed_for_thrust(r, atm, thrust_N, v_axial,
-					     r->motor->kv_rad_per_s_per_V * v_bus, &omega, err);
+					     r->motor->kv_rad_per_s_per_V * v_bus, NAN, &omega, err);
 	if (st != RS_OK)
 		return st;
 	double t = throttle_for_speed(r, atm, v_bus, omega, v_axial);
@@ -276,9 +290,10 @@ static enum rs_status throttle_load(double v, void *vctx, struct rotor_op *op, d
 }
 
 enum rs_status rotor_hold_for_thrust(const struct rotor *r, const struct atmosphere *atm, double thrust_N,
-				     double v_axial, double omega_max, struct rotor_hold *h, struct rs_error *err)
+				     double v_axial, double omega_max, double omega_guess, struct rotor_hold *h,
+				     struct rs_error *err)
 {
-	enum rs_status st = speed_for_thrust(r, atm, thrust_N, v_axial, omega_max, &h->omega, err);
+	enum rs_status st = speed_for_thrust(r, atm, thrust_N, v_axial, omega_max, omega_guess, &h->omega, err);
 	if (st != RS_OK)
 		return st;
 	h->thrust_N = thrust_N;
@@ -308,7 +323,7 @@ enum rs_status rotor_bus_for_thrust(const struct rotor *r, int n_rotors,
 	/* the speed follows from the thrust alone; the bus sets the throttle */
 	struct rotor_hold h;
 	enum rs_status st = rotor_hold_for_thrust(r, atm, thrust_N, v_axial, r->motor->kv_rad_per_s_per_V * v_oc,
-						  &h, err);
+						  NAN, &h, err);
 	if (st != RS_OK)
 		return st;
 	return rotor_bus_held(r, &h, n_rotors, atm, pack, v_oc, avionics_w, op, bus, err);
@@ -420,22 +435,28 @@ static double joint_gain(struct joint_ctx *c, double omega, double v)
 /* The joint solve; false when the fixed point must decide (see above),
  * *collapse when the bus collapses (op and bus then hold the state found). */
 static bool joint_solve(const struct rotor *r, int n, const struct atmosphere *atm, const struct pack *pack,
-			double v_oc, double avionics_w, double throttle, double v_axial, struct rotor_op *op,
-			struct bus_op *bus, bool *collapse)
+			double v_oc, double avionics_w, double throttle, double v_axial, double omega_guess,
+			struct rotor_op *op, struct bus_op *bus, bool *collapse)
 {
 	struct joint_ctx c = {r, n, atm, pack, v_oc, avionics_w, throttle, v_axial, v_oc, false};
 	*collapse = false;
 	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S, hi = r->motor->kv_rad_per_s_per_V * throttle * v_oc;
 	if (!(hi > lo) || !(throttle > 0))
 		return false;
-	double flo = joint_balance(lo, &c);
-	if (!(flo > 0))
-		return false; /* a standstill */
-	double fhi = joint_balance(hi, &c);
-	if (!(fhi < 0))
-		return false;
+	double a, b, fa, fb;
+	/* near the guess: the motor ahead at a, behind at b (so it turns) */
+	if (!(omega_guess > 0 && root_bracket_near(joint_balance, &c, omega_guess, GUESS_DELTA, lo, hi, false, &a, &b,
+						   &fa, &fb) && fa > 0 && fb < 0)) {
+		a = lo, b = hi;
+		fa = joint_balance(lo, &c);
+		if (!(fa > 0))
+			return false; /* a standstill */
+		fb = joint_balance(hi, &c);
+		if (!(fb < 0))
+			return false;
+	}
 	double omega;
-	if (root_brent(joint_balance, &c, lo, hi, flo, fhi, 1e-9, 1e-12, 200, &omega) != RS_OK)
+	if (root_brent(joint_balance, &c, a, b, fa, fb, 1e-9, 1e-12, 200, &omega) != RS_OK)
 		return false;
 	joint_balance(omega, &c);
 	double v = c.v;
@@ -454,13 +475,23 @@ enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 				     double v_axial, struct rotor_op *op, struct bus_op *bus,
 				     struct rs_error *err)
 {
+	return rotor_bus_at_throttle_near(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, NAN, op, bus,
+					  err);
+}
+
+enum rs_status rotor_bus_at_throttle_near(const struct rotor *r, int n_rotors, const struct atmosphere *atm,
+					  const struct pack *pack, double v_oc, double avionics_w, double throttle,
+					  double v_axial, double omega_guess, struct rotor_op *op, struct bus_op *bus,
+					  struct rs_error *err)
+{
 	bool collapse;
 	if (throttle >= 0 && throttle <= 1 && v_oc > 0 &&
-	    joint_solve(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, op, bus, &collapse)) {
+	    joint_solve(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, omega_guess, op, bus, &collapse)) {
 		if (!collapse)
 			return RS_OK;
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
-				    "the pack cannot deliver %.1f A: the bus collapses (%.0f %% sag, past peak power)", bus->current_a, 100 * (1 - bus->v_bus / v_oc));
+				    "the pack cannot deliver %.1f A: the bus collapses (%.0f %% sag, past peak power)",
+				    bus->current_a, 100 * (1 - bus->v_bus / v_oc));
 	}
 	return rotor_bus_at_throttle_fixed_point(r, n_rotors, atm, pack, v_oc, avionics_w, throttle, v_axial, op, bus,
 						 err);

@@ -81,14 +81,15 @@ enum rs_status rotor_bus_for_thrust(const struct rotor *r, int n_rotors,
 				    struct rs_error *err);
 
 /* A rotor held at the speed that gives thrust_N (at most omega_max): the
- * propeller solved once, for many bus states (a flight-time integration). */
+ * propeller solved once, for many bus states (a flight-time integration);
+ * omega_guess (rad/s, NAN or 0: none) is where the speed is looked for first. */
 struct rotor_hold {
 	double thrust_N, v_axial;
 	double omega;              /* rad/s */
 	struct prop_point pp;      /* the propeller there */
 };
 enum rs_status rotor_hold_for_thrust(const struct rotor *r, const struct atmosphere *atm, double thrust_N,
-				     double v_axial, double omega_max, struct rotor_hold *h,
+				     double v_axial, double omega_max, double omega_guess, struct rotor_hold *h,
 				     struct rs_error *err);
 
 /* rotor_bus_for_thrust on a held speed: the same result (RS_ERANGE when
@@ -106,6 +107,13 @@ enum rs_status rotor_bus_at_throttle(const struct rotor *r, int n_rotors,
 				     double v_oc, double avionics_w, double throttle,
 				     double v_axial, struct rotor_op *op, struct bus_op *bus,
 				     struct rs_error *err);
+
+/* The same, the speed looked for first near omega_guess (rad/s; NAN or 0:
+ * none), e.g. a similar state's: the same state to the solver tolerance. */
+enum rs_status rotor_bus_at_throttle_near(const struct rotor *r, int n_rotors, const struct atmosphere *atm,
+					  const struct pack *pack, double v_oc, double avionics_w, double throttle,
+					  double v_axial, double omega_guess, struct rotor_op *op, struct bus_op *bus,
+					  struct rs_error *err);
 
 /* The same by the fixed point V <- V_oc - R_pack I(V), the speed re-solved
  * on every iterate (slower; it fails to converge past the maximum-power

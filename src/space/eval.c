@@ -125,6 +125,7 @@ void eval_static_full(const struct motor *m, const struct eval_env *e, int ns, s
 	out->st = rotor_at_throttle(&rot, &e->atm, ns * battery_cell_ocv(DESIGN_SOC_NOMINAL), 1.0, 0, &op, NULL);
 	out->thrust_N = out->st == RS_OK ? op.thrust_N : (double)NAN;
 	out->motor_current_a = out->st == RS_OK ? op.motor_current_a : (double)NAN;
+	out->omega = out->st == RS_OK ? op.omega_rad_per_s : (double)NAN;
 }
 
 void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, struct eval_result *r)
@@ -289,8 +290,10 @@ void eval_stage2(const struct eval_candidate *c, const struct eval_limits *lim, 
 	double weight = r->auw_kg * b.atm.g_mps2;
 	struct rotor_op max, hov;
 	struct bus_op max_bus, hov_bus;
-	if (rotor_bus_at_throttle(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, 1.0, 0, &max, &max_bus,
-				  &err) != RS_OK) {
+	/* stage 1's speed (no sag, no ESC) is a little above this one's */
+	double guess = c->stat && c->stat->st == RS_OK ? 0.97 * c->stat->omega : (double)NAN;
+	if (rotor_bus_at_throttle_near(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, 1.0, 0, guess, &max,
+				       &max_bus, &err) != RS_OK) {
 		reject(r, err.status == RS_ERANGE || err.status == RS_ESOLVE ? EVAL_BUS : EVAL_ERROR,
 		       "full throttle: %.100s", err.msg);
 		return;
@@ -327,8 +330,17 @@ void eval_stage2(const struct eval_candidate *c, const struct eval_limits *lim, 
 		return;
 	}
 	double t_hover = weight / n;
-	if (rotor_bus_for_thrust(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, t_hover, 0, &hov,
-				 &hov_bus, &err) != RS_OK) {
+	/* the hover speed (thrust ~ omega^2 from full throttle), held for the
+	 * hover at mid-charge and the flight-time integrations alike */
+	struct point_load lc = {.rotor = &b.rotor, .n = n, .atm = &b.atm, .pack = &b.pack,
+				.avionics_w = DESIGN_AVIONICS_W, .thrust_N = t_hover,
+				.omega_guess = max.omega_rad_per_s * sqrt(t_hover / max.thrust_N)};
+	double mean_i, t;
+	if (point_flight_load(b.v_nom, &lc, &mean_i) != RS_OK ||
+	    rotor_bus_held(&b.rotor, &lc.hold[0], n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, &hov, &hov_bus,
+			   &err) != RS_OK) {
+		rotor_bus_for_thrust(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, t_hover, 0, &hov, &hov_bus,
+				     &err); /* the message of the unguided solve */
 		reject(r, err.status == RS_ERANGE ? EVAL_NO_HOVER : EVAL_ERROR, "cannot hover: %.100s", err.msg);
 		return;
 	}
@@ -341,8 +353,6 @@ void eval_stage2(const struct eval_candidate *c, const struct eval_limits *lim, 
 		       100 * lim->max_hover_throttle);
 		return;
 	}
-	struct point_load lc = {.rotor = &b.rotor, .n = n, .atm = &b.atm, .pack = &b.pack, .avionics_w = DESIGN_AVIONICS_W, .thrust_N = t_hover};
-	double mean_i, t;
 	if (battery_flight_time(&b.pack, point_flight_load, &lc, &t, &mean_i) != RS_OK) {
 		reject(r, EVAL_NO_HOVER, "the hover cannot be held to the end of the usable charge (%.1f min)", t / 60);
 		return;
@@ -360,8 +370,8 @@ void eval_stage2(const struct eval_candidate *c, const struct eval_limits *lim, 
 	r->flight_time_mixed_s = isfinite(t) ? t : 0;
 	struct rotor_op op;
 	struct bus_op bus;
-	if (rotor_bus_at_throttle(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, POINT_THROTTLE_LIMIT, 0,
-				  &op, &bus, NULL) == RS_OK)
+	if (rotor_bus_at_throttle_near(&b.rotor, n, &b.atm, &b.pack, b.v_nom, DESIGN_AVIONICS_W, POINT_THROTTLE_LIMIT,
+				       0, 0.85 * max.omega_rad_per_s, &op, &bus, NULL) == RS_OK)
 		r->max_payload_kg = n * op.thrust_N / b.atm.g_mps2 - (r->auw_kg - c->payload_kg);
 }
 

@@ -73,6 +73,7 @@ void eval_limits_default(struct eval_limits *l);
 struct eval_static {
 	enum rs_status st;
 	double thrust_N, motor_current_a;
+	double omega;                  /* rad/s: above the sagging bus's (a guess for it) */
 };
 void eval_static_full(const struct motor *m, const struct eval_env *e, int ns, struct eval_static *out);
 

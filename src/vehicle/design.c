@@ -104,13 +104,16 @@ enum rs_status design_size_esc(const struct rotor *r, int n, const struct atmosp
 	struct rotor rot = *r;
 	double v_full = battery_pack_ocv(pack, 1.0);
 	esc_size(isfinite(m->max_current_a) ? m->max_current_a : 30.0, out);
+	double omega = NAN; /* the first pass's speed: where the second looks first */
 	for (int pass = 0; pass < 2; pass++) {
 		struct rotor_op op;
 		struct bus_op bus;
 		enum rs_status st;
 		rot.esc = *out;
-		if ((st = rotor_bus_at_throttle(&rot, n, atm, pack, v_full, avionics_w, 1.0, 0, &op, &bus, err)) != RS_OK)
+		if ((st = rotor_bus_at_throttle_near(&rot, n, atm, pack, v_full, avionics_w, 1.0, 0, omega, &op, &bus,
+						     err)) != RS_OK)
 			return st;
+		omega = op.omega_rad_per_s;
 		double need = op.motor_current_a;
 		if (isfinite(m->max_current_a))
 			need = fmin(need, m->max_current_a);

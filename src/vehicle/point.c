@@ -30,7 +30,10 @@ static enum rs_status held_speed(struct point_load *c, int k, double factor)
 {
 	if (!c->held[k]) {
 		double omega_max = c->rotor->motor->kv_rad_per_s_per_V * battery_pack_ocv(c->pack, 1.0);
-		c->hold_status[k] = rotor_hold_for_thrust(c->rotor, c->atm, factor * c->thrust_N, 0, omega_max,
+		/* thrust ~ omega^2: the hover speed scaled, or the caller's guess */
+		double guess = k > 0 && c->held[0] && c->hold_status[0] == RS_OK ? c->hold[0].omega * sqrt(factor)
+										 : c->omega_guess;
+		c->hold_status[k] = rotor_hold_for_thrust(c->rotor, c->atm, factor * c->thrust_N, 0, omega_max, guess,
 							  &c->hold[k], NULL);
 		c->held[k] = true;
 	}

@@ -84,6 +84,7 @@ struct point_load {
 	double avionics_w;
 	double thrust_N;    /* per rotor in hover */
 	bool mixed;
+	double omega_guess; /* rad/s near the hover speed, or 0 */
 	/* The rotor speed of each thrust level of the cycle, found on the
 	 * first call that needs it (zero-initialise: {..., mixed} does). */
 	bool held[3];
