@@ -296,14 +296,14 @@ static enum rs_status table_eval(const struct prop_model *m, const struct atmosp
 				 double rpm, double v, struct prop_point *out)
 {
 	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D, rho = atm->rho_kg_per_m3;
-	struct proptab_out po;
-	proptab_eval(m->tab, omega, v, &po);
+	double thrust, torque; /* values only: the point needs no slopes */
+	proptab_loads(m->tab, omega, v, &thrust, &torque);
 	double D4 = D * D * D * D, nn = n * n;
 	out->rpm = rpm;
 	out->speed_mps = v;
 	out->J = v / (n * D);
-	out->ct = po.thrust_N / (m->tab_rho * nn * D4);
-	out->cp = po.torque_Nm * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
+	out->ct = thrust / (m->tab_rho * nn * D4);
+	out->cp = torque * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
 	out->thrust_N = out->ct * rho * nn * D4;
 	out->torque_Nm = out->cp * rho * nn * D4 * D / (2.0 * M_PI);
 	out->power_W = out->torque_Nm * omega;

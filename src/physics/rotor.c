@@ -301,6 +301,41 @@ enum rs_status rotor_hold_for_thrust(const struct rotor *r, const struct atmosph
 	return prop_eval(r->model, atm, fmax(h->omega * RPM_PER_RAD_S, ROTOR_RPM_MIN), v_axial, &h->pp);
 }
 
+/* The bus of N held rotors by Newton's method on
+ *   h(V) = V - V_oc + R_pack (N I_bus(V) + P_av / V)
+ * from V_oc, with the slope of the drive's supply current at fixed speed and
+ * torque (the duty falls as V rises). The load draws less as the bus rises,
+ * so h is convex and Newton from V_oc descends onto the upper root, the
+ * state the fixed point V <- V_oc - R I(V) converges to from V_oc. False
+ * (the fixed point decides) on anything else: no root, a slope <= 0, a
+ * state below 5 % of V_oc. */
+static bool held_bus_newton(const struct rotor *r, const struct rotor_hold *h, int n, const struct pack *pack,
+			    double v_oc, double avionics_w, double *v_out)
+{
+	const struct esc *e = &r->esc;
+	double Rp = pack->r_ohm, v = v_oc;
+	for (int it = 0; it < 30; it++) {
+		struct drive_op d;
+		drive_at_torque(r->motor, e, v, h->omega, h->pp.torque_Nm, &d);
+		double i = d.current_a, dc = d.duty, vf = i > 0 ? e->diode_v : 0.0;
+		double dd = -dc / (v + vf), q = dc * (1 - dc), G = e->pwm_g_s;
+		double dIb = i * dd + G * q * q + 2 * G * v * q * (1 - 2 * dc) * dd;
+		double hv = v - v_oc + Rp * (n * d.bus_current_a + avionics_w / v);
+		double dh = 1 + Rp * (n * dIb - avionics_w / (v * v));
+		if (!(dh > 0))
+			return false;
+		double vn = v - hv / dh;
+		if (!(vn > 0.05 * v_oc) || !(vn <= v_oc))
+			return false;
+		if (fabs(vn - v) <= 1e-13 * v_oc) {
+			*v_out = vn;
+			return true;
+		}
+		v = vn;
+	}
+	return false;
+}
+
 enum rs_status rotor_bus_held(const struct rotor *r, const struct rotor_hold *h, int n_rotors,
 			      const struct atmosphere *atm, const struct pack *pack, double v_oc,
 			      double avionics_w, struct rotor_op *op, struct bus_op *bus, struct rs_error *err)
@@ -310,6 +345,18 @@ enum rs_status rotor_bus_held(const struct rotor *r, const struct rotor_hold *h,
 		return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
 				    "%.3g N per rotor needs %.0f rpm, above the motor's no-load speed (%.0f rpm)",
 				    h->thrust_N, h->omega * RPM_PER_RAD_S, omega_max * RPM_PER_RAD_S);
+	double v;
+	if (held_bus_newton(r, h, n_rotors, pack, v_oc, avionics_w, &v)) {
+		struct drive_op d;
+		drive_at_torque(r->motor, &r->esc, v, h->omega, h->pp.torque_Nm, &d);
+		if (d.throttle > 1.0 + THROTTLE_TOL)
+			return rs_error_set(err, RS_ERANGE, NULL, 0, 0,
+					    "%.3g N per rotor needs more than full throttle on the sagging bus (%.2f V)",
+					    h->thrust_N, v);
+		fill_op_pp(r, atm, v, fmin(d.throttle, 1.0), h->omega, h->v_axial, &h->pp, op);
+		fill_bus(pack, v_oc, v, n_rotors * op->bus_current_a + avionics_w / v, bus);
+		return RS_OK;
+	}
 	struct bus_ctx c = {r, n_rotors, atm, avionics_w, h->v_axial, h, 0};
 	return bus_solve(pack, v_oc, thrust_load, &c, op, bus, err);
 }
