@@ -114,10 +114,12 @@ enum rs_status design_size_esc(const struct rotor *r, int n, const struct atmosp
 						     err)) != RS_OK)
 			return st;
 		omega = op.omega_rad_per_s;
-		double need = op.motor_current_a;
+		double need = op.motor_current_a, rating = out->max_current_a;
 		if (isfinite(m->max_current_a))
 			need = fmin(need, m->max_current_a);
 		esc_size(need, out);
+		if (out->max_current_a == rating)
+			break; /* the same ESC: a second pass would find the same state */
 	}
 	return RS_OK;
 }
