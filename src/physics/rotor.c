@@ -12,6 +12,9 @@
 /* A throttle this close above 1 is full throttle: the speed solves are
  * converged to about 1e-12, and the duty inverts them. */
 #define THROTTLE_TOL 1e-9
+/* Bracket half-width around a guessed speed (doubled while the root is
+ * outside, root_bracket_near). */
+#define GUESS_DELTA 0.02
 
 struct speed_ctx {
 	const struct rotor *r;
@@ -101,23 +104,36 @@ enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere 
 				 double v_bus, double throttle, double v_axial,
 				 struct rotor_op *out, struct rs_error *err)
 {
+	return rotor_at_throttle_near(r, atm, v_bus, throttle, v_axial, NAN, out, err);
+}
+
+enum rs_status rotor_at_throttle_near(const struct rotor *r, const struct atmosphere *atm, double v_bus,
+				      double throttle, double v_axial, double omega_guess, struct rotor_op *out,
+				      struct rs_error *err)
+{
 	if (!(throttle >= 0 && throttle <= 1) || !(v_bus > 0))
 		return rs_error_set(err, RS_EINVAL, NULL, 0, 0,
 				    "rotor: throttle %g or bus voltage %g V out of range", throttle, v_bus);
 	struct speed_ctx c = {r, atm, v_bus, throttle, v_axial, 0, RS_OK};
 	double hi = r->motor->kv_rad_per_s_per_V * throttle * v_bus; /* no-load bound: Q_motor < 0 there */
-	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S;
-	double flo = hi > lo ? torque_balance(lo, &c) : -1;
-	if (!(flo > 0)) {
-		/* The motor cannot overcome its own losses: the rotor stands still. */
-		memset(out, 0, sizeof *out);
-		out->throttle = throttle;
-		out->speed_mps = v_axial;
-		return RS_OK;
+	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S, a, b, fa, fb;
+	/* near the guess: the motor ahead at a, behind at b (so it turns) */
+	if (!(omega_guess > 0 && hi > lo &&
+	      root_bracket_near(torque_balance, &c, omega_guess, GUESS_DELTA, lo, hi, false, &a, &b, &fa, &fb) &&
+	      fa > 0 && fb < 0)) {
+		a = lo, b = hi;
+		fa = hi > lo ? torque_balance(lo, &c) : -1;
+		if (!(fa > 0)) {
+			/* The motor cannot overcome its own losses: the rotor stands still. */
+			memset(out, 0, sizeof *out);
+			out->throttle = throttle;
+			out->speed_mps = v_axial;
+			return RS_OK;
+		}
+		fb = torque_balance(hi, &c);
 	}
 	double omega;
-	double fhi = torque_balance(hi, &c);
-	if (root_brent(torque_balance, &c, lo, hi, flo, fhi, 1e-9, 1e-12, 200, &omega) != RS_OK)
+	if (root_brent(torque_balance, &c, a, b, fa, fb, 1e-9, 1e-12, 200, &omega) != RS_OK)
 		return rs_error_set(err, RS_ESOLVE, NULL, 0, 0,
 				    "rotor: no torque balance found at throttle %.3f", throttle);
 	fill_op(r, atm, v_bus, throttle, omega, v_axial, out);
@@ -125,10 +141,6 @@ enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere 
 }
 
 /* The speed at which the prop gives thrust_N, or RS_ERANGE above omega_max. */
-/* Bracket half-width around a guessed speed (doubled while the root is
- * outside, root_bracket_near). */
-#define GUESS_DELTA 0.02
-
 /* The speed at which the prop gives thrust_N, or RS_ERANGE above omega_max;
  * a finite omega_guess (> 0) is where the root is looked for first. */
 static enum rs_status speed_for_thrust(const struct rotor *r, const struct atmosphere *atm,

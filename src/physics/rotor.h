@@ -51,6 +51,12 @@ enum rs_status rotor_at_throttle(const struct rotor *r, const struct atmosphere 
 				 double v_bus, double throttle, double v_axial,
 				 struct rotor_op *out, struct rs_error *err);
 
+/* The same, the speed looked for first near omega_guess (rad/s; NAN or 0:
+ * none): the same state to the solver tolerance. */
+enum rs_status rotor_at_throttle_near(const struct rotor *r, const struct atmosphere *atm, double v_bus,
+				      double throttle, double v_axial, double omega_guess, struct rotor_op *out,
+				      struct rs_error *err);
+
 /* The rotor held at rpm (> 0) on bus voltage v_bus: the throttle that
  * holds that speed against the propeller's torque. RS_ERANGE (with the
  * full-throttle rpm in the message) when it needs more than full throttle. */

@@ -197,7 +197,8 @@ void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, 
 		double v_low = v - pk.r_ohm * (l->n * full.motor_current_a + DESIGN_AVIONICS_W / (0.5 * v));
 		struct rotor_op lo;
 		struct rotor rot = {.prop = p, .model = c->env->pm, .motor = m, .esc = small};
-		if (v_low > 0.05 * v && rotor_at_throttle(&rot, &c->env->atm, v_low, 1.0, 0, &lo, NULL) == RS_OK &&
+		if (v_low > 0.05 * v &&
+		    rotor_at_throttle_near(&rot, &c->env->atm, v_low, 1.0, 0, full.omega * v_low / v, &lo, NULL) == RS_OK &&
 		    lo.motor_current_a > m->max_current_a)
 			reject(r, EVAL_MOTOR_CURRENT, "motor at least %.1f A at full throttle, rated %.1f A",
 			       lo.motor_current_a, m->max_current_a);
