@@ -5,11 +5,11 @@
 #ifndef RS_FUZZ_UTIL_H
 #define RS_FUZZ_UTIL_H
 
+#include <fcntl.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -17,25 +17,17 @@
 
 static char fuzz_dir_path[64];
 
-/* Remove the scratch folder at exit (the files the harnesses write). */
-static void fuzz_cleanup(void)
+/* Remove the scratch folder at exit (the file fuzz_csv writes). */
+static inline void fuzz_cleanup(void)
 {
-	static const char *const files[] = {"in.csv", "geom.csv", "design.ini", "space.ini",
-					    "airfoils/index.csv", "airfoils/fz/re_100000.csv"};
 	char p[200];
-	for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
-		snprintf(p, sizeof p, "%s/%s", fuzz_dir_path, files[i]);
-		unlink(p);
-	}
-	snprintf(p, sizeof p, "%s/airfoils/fz", fuzz_dir_path);
-	rmdir(p);
-	snprintf(p, sizeof p, "%s/airfoils", fuzz_dir_path);
-	rmdir(p);
+	snprintf(p, sizeof p, "%s/in.csv", fuzz_dir_path);
+	unlink(p);
 	rmdir(fuzz_dir_path);
 }
 
 /* A private scratch folder per process, made once. */
-static const char *fuzz_dir(void)
+static inline const char *fuzz_dir(void)
 {
 	char *dir = fuzz_dir_path;
 	if (!dir[0]) {
@@ -52,7 +44,7 @@ static const char *fuzz_dir(void)
 /* Overwrite the file in place and cut it to size: truncating a written file
  * to zero (fopen "w") makes ext4 flush it to disk on close, which cost most
  * of each run; an unchanged file is left alone. */
-static void fuzz_write(const char *path, const uint8_t *data, size_t size)
+static inline void fuzz_write(const char *path, const uint8_t *data, size_t size)
 {
 	int fd = open(path, O_WRONLY | O_CREAT, 0600);
 	if (fd < 0) {
