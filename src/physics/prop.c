@@ -580,35 +580,48 @@ static double residual(const struct elem *e, double phi, struct sect *s, double 
 	return sp * sp - e->lambda * sp * cp - e->m->sig[e->i] * (cn + e->lambda * ct) / (4.0 * *F);
 }
 
-/* Brent's method (zeroin) on [a, b] with fa, fb of opposite sign. */
-static double brent(const struct elem *e, double a, double b, double fa, double fb, double tol)
-{
+/* The residual at one inflow angle and what it was made of (so that the
+ * root's loads need no second evaluation). */
+struct probe {
+	double phi, g;                 /* rad, residual */
 	struct sect s;
 	double F;
-	double c = a, fc = fa, d = b - a, ee = d;
+};
+
+static void probe_at(const struct elem *e, double phi, struct probe *p)
+{
+	p->phi = phi;
+	p->g = residual(e, phi, &p->s, &p->F);
+}
+
+/* Brent's method (zeroin) on [a, b] with a.g, b.g of opposite sign; the
+ * last iterate (the root to tol) in *root. */
+static void brent(const struct elem *e, struct probe a, struct probe b, double tol,
+		  struct probe *root)
+{
+	struct probe c = a;
+	double d = b.phi - a.phi, ee = d;
 	for (int it = 0; it < 60; it++) {
-		if ((fb > 0) == (fc > 0)) {
+		if ((b.g > 0) == (c.g > 0)) {
 			c = a;
-			fc = fa;
-			d = ee = b - a;
+			d = ee = b.phi - a.phi;
 		}
-		if (fabs(fc) < fabs(fb)) {
+		if (fabs(c.g) < fabs(b.g)) {
 			a = b; b = c; c = a;
-			fa = fb; fb = fc; fc = fa;
 		}
-		double tol1 = 2.0 * 1e-15 * fabs(b) + 0.5 * tol;
-		double xm = 0.5 * (c - b);
-		if (fabs(xm) <= tol1 || fb == 0.0)
-			return b;
-		if (fabs(ee) >= tol1 && fabs(fa) > fabs(fb)) {
-			double p, q, r, s1 = fb / fa;
-			if (a == c) {
+		double tol1 = 2.0 * 1e-15 * fabs(b.phi) + 0.5 * tol;
+		double xm = 0.5 * (c.phi - b.phi);
+		if (fabs(xm) <= tol1 || b.g == 0.0)
+			break;
+		if (fabs(ee) >= tol1 && fabs(a.g) > fabs(b.g)) {
+			double p, q, r, s1 = b.g / a.g;
+			if (a.phi == c.phi) {
 				p = 2.0 * xm * s1;
 				q = 1.0 - s1;
 			} else {
-				q = fa / fc;
-				r = fb / fc;
-				p = s1 * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0));
+				q = a.g / c.g;
+				r = b.g / c.g;
+				p = s1 * (2.0 * xm * q * (q - r) - (b.phi - a.phi) * (r - 1.0));
 				q = (q - 1.0) * (r - 1.0) * (s1 - 1.0);
 			}
 			if (p > 0)
@@ -627,42 +640,94 @@ static double brent(const struct elem *e, double a, double b, double fa, double 
 			ee = d;
 		}
 		a = b;
-		fa = fb;
-		b += fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1);
-		fb = residual(e, b, &s, &F);
+		probe_at(e, b.phi + (fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1)), &b);
 	}
-	return b;
+	*root = b;
 }
+
+#define PHI_LO 1e-6                    /* rad, the ends of the search */
+#define PHI_HI (0.5 * M_PI)
+#define PHI_TOL 1e-8                   /* rad, Brent's tolerance */
 
 /* The inflow angle of element e: the root of the residual in (0, pi/2].
  * With a guess > 0, a bracket of +-half (rad) around it is tried first. */
-static double solve_phi(const struct elem *e, double guess, double half)
+static void solve_phi(const struct elem *e, double guess, double half, struct probe *root)
 {
-	struct sect s;
-	double F;
-	const double lo = 1e-6, hi = 0.5 * M_PI;
+	struct probe pa, pb;
+	const double lo = PHI_LO, hi = PHI_HI;
 	if (guess > 0) {
-		double a = guess - half > lo ? guess - half : lo;
-		double b = guess + half < hi ? guess + half : hi;
-		double ga = residual(e, a, &s, &F), gb = residual(e, b, &s, &F);
-		if (ga < 0 && gb > 0)
-			return brent(e, a, b, ga, gb, 1e-8);
+		probe_at(e, guess - half > lo ? guess - half : lo, &pa);
+		probe_at(e, guess + half < hi ? guess + half : hi, &pb);
+		if (pa.g < 0 && pb.g > 0) {
+			brent(e, pa, pb, PHI_TOL, root);
+			return;
+		}
 	}
-	double glo = residual(e, lo, &s, &F);
-	double ghi = residual(e, hi, &s, &F);
-	if (glo < 0 && ghi > 0)
-		return brent(e, lo, hi, glo, ghi, 1e-8);
+	struct probe plo, phi;
+	probe_at(e, lo, &plo);
+	probe_at(e, hi, &phi);
+	if (plo.g < 0 && phi.g > 0) {
+		brent(e, plo, phi, PHI_TOL, root);
+		return;
+	}
 	/* no bracket in (0, pi/2): search a coarse grid, else no induction */
-	double pa = lo, ga = glo;
+	pa = plo;
 	for (int k = 1; k <= 32; k++) {
-		double pb = lo + (hi - lo) * k / 32.0;
-		double gb = residual(e, pb, &s, &F);
-		if ((ga < 0) != (gb < 0))
-			return brent(e, pa, pb, ga, gb, 1e-8);
+		probe_at(e, lo + (hi - lo) * k / 32.0, &pb);
+		if ((pa.g < 0) != (pb.g < 0)) {
+			brent(e, pa, pb, PHI_TOL, root);
+			return;
+		}
 		pa = pb;
-		ga = gb;
 	}
-	return atan(e->lambda) > lo ? atan(e->lambda) : lo;
+	probe_at(e, atan(e->lambda) > lo ? atan(e->lambda) : lo, root);
+}
+
+/* Steps of the search from a predicted inflow angle (solve_phi_near), each
+ * WARM_GROWTH times the last. */
+#define WARM_STEPS 8
+#define WARM_GROWTH 4.0
+
+/* The root of element e from a predicted inflow angle guess: the residual at
+ * the guess, then steps of growing size (from step, rad) the way it points
+ * (up while g < 0, down while g > 0) until its sign changes. That verified
+ * bracket, g < 0 below and g > 0 above as in solve_phi's, holds the root
+ * nearest the guess; Brent's method then solves it to the same tolerance.
+ * Without a sign change within WARM_STEPS, or a guess outside (0, pi/2), the
+ * search of prop_eval(). */
+static void solve_phi_near(const struct elem *e, double guess, double step, struct probe *root)
+{
+	struct probe p, q;
+	if (!(guess > PHI_LO && guess < PHI_HI && step > 0)) {
+		solve_phi(e, 0.0, 0.0, root);
+		return;
+	}
+	probe_at(e, guess, &p);
+	if (p.g == 0.0) {
+		*root = p;
+		return;
+	}
+	bool up = p.g < 0;
+	for (int k = 0; k < WARM_STEPS; k++, step *= WARM_GROWTH) {
+		double x = up ? p.phi + step : p.phi - step;
+		x = x < PHI_LO ? PHI_LO : x > PHI_HI ? PHI_HI : x;
+		probe_at(e, x, &q);
+		if (q.g == 0.0) {
+			*root = q;
+			return;
+		}
+		if ((q.g > 0) == up) {
+			if (up)
+				brent(e, p, q, PHI_TOL, root);
+			else
+				brent(e, q, p, PHI_TOL, root);
+			return;
+		}
+		if (x == PHI_LO || x == PHI_HI)
+			break;
+		p = q;
+	}
+	solve_phi(e, 0.0, 0.0, root);
 }
 
 /* Half-width of the bracket tried first around a caller's inflow angle
@@ -670,10 +735,41 @@ static double solve_phi(const struct elem *e, double guess, double half)
  * enough that Brent's method starts near its answer. */
 #define WARM_BRACKET_RAD (0.5 * DEG)
 
-/* The BEMT at rpm, v; phi (NULL: none) the element inflow angles to start
- * from, overwritten with the solution. */
+/* Where each element's root search starts: prop_eval's search (all NULL),
+ * prop_eval_warm's (phi_io: the last answers, overwritten), or
+ * prop_eval_near's (guess and step, the answers into phi_io). */
+struct start {
+	double *phi_io;
+	const double *guess, *step;
+};
+
+/* The root of element e (index i) by the search of st. */
+static void elem_root(struct elem *e, const struct start *st, int i, struct probe *root)
+{
+	const struct prop_model *m = e->m;
+	if (st->guess)
+		solve_phi_near(e, st->guess[i], st->step[i], root);
+	else if (st->phi_io)
+		solve_phi(e, st->phi_io[i], WARM_BRACKET_RAD, root);
+	else
+		solve_phi(e, 0.0, 0.0, root);
+	if (m->o.re_swirl) {
+		/* second pass: Re and Mach with the swirl of the first solution */
+		double phi = root->phi, sp = sin(phi), cp = cos(phi);
+		double ct = root->s.cl * sp + root->s.cd * cp;
+		double kp = m->sig[i] * ct / (4.0 * root->F * sp * (cp > 1e-9 ? cp : 1e-9));
+		double sw = 1.0 / (1.0 + kp > 1.0 ? 1.0 + kp : 1.0);
+		e->swirl = sw < 0.5 ? 0.5 : sw;
+		solve_phi(e, phi, 3 * DEG, root);
+	}
+	if (st->phi_io)
+		st->phi_io[i] = root->phi;
+}
+
+/* The BEMT at rpm, v, each element's root found as st says. */
 static enum rs_status bemt_solve(const struct prop_model *m, const struct atmosphere *atm,
-				 double rpm, double v, double *phi_io, struct prop_point *out)
+				 double rpm, double v, const struct start *st,
+				 struct prop_point *out)
 {
 	double n = rpm / 60.0, omega = 2.0 * M_PI * n;
 	double rho = atm->rho_kg_per_m3;
@@ -682,27 +778,16 @@ static enum rs_status bemt_solve(const struct prop_model *m, const struct atmosp
 	double vt = omega * m->R;
 	e.Lambda = vt / sqrt(v * v + vt * vt);
 	for (int i = 0; i < m->ne; i++) {
-		struct sect s;
-		double F;
+		struct probe root;
 		e.i = i;
 		e.omega_r = omega * m->r[i];
 		e.lambda = v / e.omega_r;
 		e.swirl = 1.0;
-		double phi = phi_io ? solve_phi(&e, phi_io[i], WARM_BRACKET_RAD) : solve_phi(&e, 0.0, 0.0);
-		if (m->o.re_swirl) {
-			/* second pass: Re and Mach with the swirl of the first solution */
-			residual(&e, phi, &s, &F);
-			double sp = sin(phi), cp = cos(phi), ct = s.cl * sp + s.cd * cp;
-			double kp = m->sig[i] * ct / (4.0 * F * sp * (cp > 1e-9 ? cp : 1e-9));
-			double sw = 1.0 / (1.0 + kp > 1.0 ? 1.0 + kp : 1.0);
-			e.swirl = sw < 0.5 ? 0.5 : sw;
-			phi = solve_phi(&e, phi, 3 * DEG);
-		}
-		if (phi_io)
-			phi_io[i] = phi;
-		residual(&e, phi, &s, &F);
-		double sp = sin(phi), cp = cos(phi);
-		double cn = s.cl * cp - s.cd * sp, ct = s.cl * sp + s.cd * cp;
+		elem_root(&e, st, i, &root);
+		/* the loads from the root's own residual evaluation */
+		const struct sect *s = &root.s;
+		double phi = root.phi, F = root.F, sp = sin(phi), cp = cos(phi);
+		double cn = s->cl * cp - s->cd * sp, ct = s->cl * sp + s->cd * cp;
 		double kp = m->sig[i] * ct / (4.0 * F * sp * (cp > 1e-9 ? cp : 1e-9));
 		double Vt = e.omega_r / (1.0 + kp > 0.1 ? 1.0 + kp : 0.1); /* Omega r (1 - a') */
 		double cpc = cp > 0.05 ? cp : 0.05;
@@ -710,7 +795,7 @@ static enum rs_status bemt_solve(const struct prop_model *m, const struct atmosp
 		double q = 0.5 * rho * W * W * m->B * m->c[i] * m->dr[i];
 		T += q * cn;
 		Q += q * ct * m->r[i];
-		if (s.stalled)
+		if (s->stalled)
 			stall += m->dr[i];
 	}
 	double D = m->D;
@@ -733,7 +818,8 @@ static enum rs_status bemt_solve(const struct prop_model *m, const struct atmosp
 static enum rs_status bemt_eval(const struct prop_model *m, const struct atmosphere *atm,
 				double rpm, double v, struct prop_point *out)
 {
-	return bemt_solve(m, atm, rpm, v, NULL, out);
+	const struct start cold = {0};
+	return bemt_solve(m, atm, rpm, v, &cold, out);
 }
 
 /* Momentum baseline. Thrust: one blade element at 0.75 R with linear lift
@@ -982,14 +1068,15 @@ struct prop_model *prop_model_create_sections_text(const struct prop *p, const c
 }
 
 static enum rs_status eval_any(const struct prop_model *m, const struct atmosphere *atm,
-			       double rpm, double v_axial_mps, double *phi, struct prop_point *out)
+			       double rpm, double v_axial_mps, const struct start *st,
+			       struct prop_point *out)
 {
 	memset(out, 0, sizeof *out);
 	if (!(rpm > 0) || !isfinite(rpm) || !(v_axial_mps >= 0) || !isfinite(v_axial_mps) ||
 	    !(atm->rho_kg_per_m3 > 0) || !(atm->mu_Pa_s > 0) || !(atm->a_mps > 0))
 		return RS_EINVAL;
-	enum rs_status st = phi && m->ops == &ops_bemt
-		? bemt_solve(m, atm, rpm, v_axial_mps, phi, out)
+	enum rs_status status = m->ops == &ops_bemt
+		? bemt_solve(m, atm, rpm, v_axial_mps, st, out)
 		: m->ops->eval(m, atm, rpm, v_axial_mps, out);
 	double *f[] = {&out->J, &out->ct, &out->cp, &out->thrust_N, &out->torque_Nm,
 		       &out->power_W, &out->efficiency, &out->figure_of_merit,
@@ -997,18 +1084,28 @@ static enum rs_status eval_any(const struct prop_model *m, const struct atmosphe
 	for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
 		if (!isfinite(*f[k]))
 			*f[k] = 0;
-	return st;
+	return status;
 }
 
 enum rs_status prop_eval(const struct prop_model *m, const struct atmosphere *atm,
 			 double rpm, double v_axial_mps, struct prop_point *out)
 {
-	return eval_any(m, atm, rpm, v_axial_mps, NULL, out);
+	const struct start cold = {0};
+	return eval_any(m, atm, rpm, v_axial_mps, &cold, out);
 }
 
 enum rs_status prop_eval_warm(const struct prop_model *m, const struct atmosphere *atm,
 			      double rpm, double v_axial_mps, double *phi_rad,
 			      struct prop_point *out)
 {
-	return eval_any(m, atm, rpm, v_axial_mps, phi_rad, out);
+	const struct start warm = {.phi_io = phi_rad};
+	return eval_any(m, atm, rpm, v_axial_mps, &warm, out);
+}
+
+enum rs_status prop_eval_near(const struct prop_model *m, const struct atmosphere *atm,
+			      double rpm, double v_axial_mps, const double *guess_rad,
+			      const double *step_rad, double *phi_rad, struct prop_point *out)
+{
+	const struct start near = {.phi_io = phi_rad, .guess = guess_rad, .step = step_rad};
+	return eval_any(m, atm, rpm, v_axial_mps, &near, out);
 }
