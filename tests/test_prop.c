@@ -1,7 +1,7 @@
 /* test_prop.c: propeller table, BEMT and momentum models: physics cross-checks
  * (momentum theory's ideal power, density scaling, climb), generated
  * geometry, shared sections and warm-started evaluations, strict loading of
- * propellers.csv and geometry files. */
+ * propellers.csv and geometry files; the "table" model at its nodes. */
 #include "testutil.h"
 #include "csvdb.h"
 
@@ -12,6 +12,7 @@
 
 #include "airfoil.h"
 #include "prop.h"
+#include "proptab.h"
 
 #define AFDIR RS_TEST_DATA "/airfoils"
 #define PI 3.14159265358979323846
@@ -490,6 +491,41 @@ static void test_geometry_text(void **state)
 	airfoil_free(out);
 }
 
+/* The "table" model at its grid nodes against the BEMT point by point: the
+ * nodes are prop_eval's answers (CT and CP to rounding, 1e-12: the table
+ * stores loads and converts back), the stall fraction at V = 0 that of
+ * prop_eval, taken from the table's first row. */
+static void test_table_nodes(void **state)
+{
+	(void)state;
+	struct atmosphere atm;
+	sea_level(&atm);
+	for (size_t i = 0; i < nprops && i < 3; i++) {
+		const struct prop *p = &props[i];
+		struct rs_error err = {0};
+		struct prop_model *b = model(p, "bemt");
+		double w_max = 0.95 * atm.a_mps / (0.5 * p->diameter_m), v_max = 1.5 * p->pitch_m * w_max / (2 * PI);
+		struct prop_model *t = prop_model_create_table(p, b, &atm, w_max, v_max, &err);
+		assert_non_null(t);
+		const struct proptab *tab = prop_model_table(t);
+		assert_close(proptab_omega_max(tab), w_max, 0, 0);
+		for (int iv = 0; iv < PROPTAB_NV; iv += 7)
+			for (int iw = 1; iw < PROPTAB_NW; iw += 5) {
+				double rpm = iw * (w_max / (PROPTAB_NW - 1)) * (60.0 / (2 * PI));
+				double v = iv * (v_max / (PROPTAB_NV - 1));
+				struct prop_point pb, pt;
+				assert_int_equal(prop_eval(b, &atm, rpm, v, &pb), RS_OK);
+				assert_int_equal(prop_eval(t, &atm, rpm, v, &pt), RS_OK);
+				assert_close(pt.ct, pb.ct, 1e-12, 1e-15);
+				assert_close(pt.cp, pb.cp, 1e-12, 1e-15);
+				if (iv == 0)
+					assert_close(pt.stall_fraction, pb.stall_fraction, 1e-12, 1e-12);
+			}
+		prop_model_free(t);
+		prop_model_free(b);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -504,6 +540,7 @@ int main(void)
 		cmocka_unit_test(test_eval_domain),
 		cmocka_unit_test(test_bemt_variants),
 		cmocka_unit_test(test_load_errors),
+		cmocka_unit_test(test_table_nodes),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -362,8 +362,9 @@ static void polar_eval(const struct polar *p, double a, double *cl, double *cd, 
 	}
 }
 
-/* Index i and weight w of the Re bracket: coefficient = (1-w) p[i] + w p[i+1]. */
-static void re_bracket(const struct airfoil *af, double re, size_t *i, double *w)
+/* Index i and weight w of the Re bracket: coefficient = (1-w) p[i] + w p[i+1];
+ * log_re is log(re), or NAN to have it computed when needed. */
+static void re_bracket(const struct airfoil *af, double re, double log_re, size_t *i, double *w)
 {
 	size_t np = af->np;
 	if (np == 1 || !(re > af->p[0].re)) {
@@ -380,22 +381,30 @@ static void re_bracket(const struct airfoil *af, double re, size_t *i, double *w
 	while (k + 2 < np && af->p[k + 1].re <= re)
 		k++;
 	*i = k;
-	*w = (log(re) - af->logre[k]) / (af->logre[k + 1] - af->logre[k]);
+	*w = ((isnan(log_re) ? log(re) : log_re) - af->logre[k]) / (af->logre[k + 1] - af->logre[k]);
 }
 
 void airfoil_eval(const struct airfoil *af, double alpha_rad, double re, double mach,
 		  struct airfoil_coeffs *out)
+{
+	airfoil_eval_log(af, alpha_rad, re, (double)NAN, mach, out);
+}
+
+void airfoil_eval_log(const struct airfoil *af, double alpha_rad, double re, double log_re,
+		      double mach, struct airfoil_coeffs *out)
 {
 	double a = alpha_rad;
 	if (!isfinite(a))
 		a = 0;
 	if (a > M_PI || a < -M_PI)
 		a = remainder(a, 2.0 * M_PI);
-	if (!(re > 0))
+	if (!(re > 0)) {
 		re = af->p[0].re;
+		log_re = (double)NAN;
+	}
 	size_t i;
 	double w;
-	re_bracket(af, re, &i, &w);
+	re_bracket(af, re, log_re, &i, &w);
 	const struct polar *p = &af->p[i];
 	double cl, cd;
 	bool st;
@@ -435,7 +444,7 @@ void airfoil_range(const struct airfoil *af, double re, double *lo_rad, double *
 {
 	size_t i;
 	double w;
-	re_bracket(af, re, &i, &w);
+	re_bracket(af, re, (double)NAN, &i, &w);
 	if (w > 0.5)
 		i++;
 	*lo_rad = af->p[i].alpha[0];

@@ -68,6 +68,10 @@ struct airfoil_coeffs {
 /* Coefficients at alpha (rad, any value), chord Reynolds number re and Mach. */
 void airfoil_eval(const struct airfoil *af, double alpha_rad, double re, double mach,
 		  struct airfoil_coeffs *out);
+/* The same with log_re = log(re) given (the same bits: for evaluating several
+ * sections at one Reynolds number); NAN computes it. */
+void airfoil_eval_log(const struct airfoil *af, double alpha_rad, double re, double log_re,
+		      double mach, struct airfoil_coeffs *out);
 
 /* Attached range (rad) of the polar nearest in Re: [*lo, *hi]. */
 void airfoil_range(const struct airfoil *af, double re, double *lo_rad, double *hi_rad);

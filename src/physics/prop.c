@@ -454,11 +454,13 @@ static void blend_eval(const struct prop_model *m, int i, double alpha, double r
 {
 	struct airfoil_coeffs b = {0};
 	double w = m->w_out[i];
+	/* one log(Re) for both sections when both are needed */
+	double log_re = w > 0.0 && w < 1.0 && re > 0 ? log(re) : (double)NAN;
 	memset(a, 0, sizeof *a);
 	if (w < 1.0)
-		airfoil_eval(m->af_in, alpha, re, mach, a);
+		airfoil_eval_log(m->af_in, alpha, re, log_re, mach, a);
 	if (w > 0.0) {
-		airfoil_eval(m->af_out, alpha, re, mach, &b);
+		airfoil_eval_log(m->af_out, alpha, re, log_re, mach, &b);
 		if (w < 1.0) {
 			a->cl += w * (b.cl - a->cl);
 			a->cd += w * (b.cd - a->cd);
@@ -683,73 +685,22 @@ static void solve_phi(const struct elem *e, double guess, double half, struct pr
 	probe_at(e, atan(e->lambda) > lo ? atan(e->lambda) : lo, root);
 }
 
-/* Steps of the search from a predicted inflow angle (solve_phi_near), each
- * WARM_GROWTH times the last. */
-#define WARM_STEPS 8
-#define WARM_GROWTH 4.0
-
-/* The root of element e from a predicted inflow angle guess: the residual at
- * the guess, then steps of growing size (from step, rad) the way it points
- * (up while g < 0, down while g > 0) until its sign changes. That verified
- * bracket, g < 0 below and g > 0 above as in solve_phi's, holds the root
- * nearest the guess; Brent's method then solves it to the same tolerance.
- * Without a sign change within WARM_STEPS, or a guess outside (0, pi/2), the
- * search of prop_eval(). */
-static void solve_phi_near(const struct elem *e, double guess, double step, struct probe *root)
-{
-	struct probe p, q;
-	if (!(guess > PHI_LO && guess < PHI_HI && step > 0)) {
-		solve_phi(e, 0.0, 0.0, root);
-		return;
-	}
-	probe_at(e, guess, &p);
-	if (p.g == 0.0) {
-		*root = p;
-		return;
-	}
-	bool up = p.g < 0;
-	for (int k = 0; k < WARM_STEPS; k++, step *= WARM_GROWTH) {
-		double x = up ? p.phi + step : p.phi - step;
-		x = x < PHI_LO ? PHI_LO : x > PHI_HI ? PHI_HI : x;
-		probe_at(e, x, &q);
-		if (q.g == 0.0) {
-			*root = q;
-			return;
-		}
-		if ((q.g > 0) == up) {
-			if (up)
-				brent(e, p, q, PHI_TOL, root);
-			else
-				brent(e, q, p, PHI_TOL, root);
-			return;
-		}
-		if (x == PHI_LO || x == PHI_HI)
-			break;
-		p = q;
-	}
-	solve_phi(e, 0.0, 0.0, root);
-}
-
 /* Half-width of the bracket tried first around a caller's inflow angle
  * (prop_eval_warm): wide enough for the change of a fit's step, narrow
  * enough that Brent's method starts near its answer. */
 #define WARM_BRACKET_RAD (0.5 * DEG)
 
-/* Where each element's root search starts: prop_eval's search (all NULL),
- * prop_eval_warm's (phi_io: the last answers, overwritten), or
- * prop_eval_near's (guess and step, the answers into phi_io). */
+/* Where each element's root search starts: prop_eval's search (NULL) or
+ * prop_eval_warm's (phi_io: the last answers, overwritten). */
 struct start {
 	double *phi_io;
-	const double *guess, *step;
 };
 
 /* The root of element e (index i) by the search of st. */
 static void elem_root(struct elem *e, const struct start *st, int i, struct probe *root)
 {
 	const struct prop_model *m = e->m;
-	if (st->guess)
-		solve_phi_near(e, st->guess[i], st->step[i], root);
-	else if (st->phi_io)
+	if (st->phi_io)
 		solve_phi(e, st->phi_io[i], WARM_BRACKET_RAD, root);
 	else
 		solve_phi(e, 0.0, 0.0, root);
@@ -1100,12 +1051,4 @@ enum rs_status prop_eval_warm(const struct prop_model *m, const struct atmospher
 {
 	const struct start warm = {.phi_io = phi_rad};
 	return eval_any(m, atm, rpm, v_axial_mps, &warm, out);
-}
-
-enum rs_status prop_eval_near(const struct prop_model *m, const struct atmosphere *atm,
-			      double rpm, double v_axial_mps, const double *guess_rad,
-			      const double *step_rad, double *phi_rad, struct prop_point *out)
-{
-	const struct start near = {.phi_io = phi_rad, .guess = guess_rad, .step = step_rad};
-	return eval_any(m, atm, rpm, v_axial_mps, &near, out);
 }

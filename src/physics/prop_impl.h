@@ -48,15 +48,4 @@ struct prop_model {
 	double tab_rho;                /* kg/m^3 of the tabulated atmosphere */
 };
 
-/* prop_eval() from predicted inflow angles (for a table's grid, proptab.c):
- * guess_rad[] one per element (prop_model_geometry()'s count), step_rad[]
- * the first step (rad) of the search from it for a bracket (prop.c,
- * solve_phi_near: a sign change of the residual, then Brent's method to
- * prop_eval's tolerance, 1e-8 rad; prop_eval's own search when no bracket is
- * found nearby); the solutions into phi_rad[]. Models without elements
- * ignore the arrays. */
-enum rs_status prop_eval_near(const struct prop_model *m, const struct atmosphere *atm,
-			      double rpm, double v_axial_mps, const double *guess_rad,
-			      const double *step_rad, double *phi_rad, struct prop_point *out);
-
 #endif

@@ -20,7 +20,7 @@ struct proptab {
 	/* the same with one ghost node on every side (linear extrapolation),
 	 * so that the interpolation never needs edge cases */
 	double gct[PROPTAB_NV + 2][PROPTAB_NW + 2], gcp[PROPTAB_NV + 2][PROPTAB_NW + 2];
-	/* the "table" model's stall fraction at V = 0 (prop_model_create_table) */
+	/* the "table" model's stall fraction at V = 0 (the first row's, proptab_create) */
 	double stall_dw;               /* rad/s between the stall nodes */
 	double stall0[PROPTAB_NW];     /* stall fraction at omega = i stall_dw */
 };
@@ -41,6 +41,20 @@ static double node(const double a[PROPTAB_NV][PROPTAB_NW], int nv, int iv, int i
 	if (iw > PROPTAB_NW - 1)
 		return 2 * a[iv][PROPTAB_NW - 1] - a[iv][PROPTAB_NW - 2];
 	return a[iv][iw];
+}
+
+/* Node (iv, iw) of t's grid from model pm (the first row's stall fraction
+ * kept for the "table" model). */
+static enum rs_status grid_node(struct proptab *t, const struct prop_model *pm,
+				const struct atmosphere *atm, int iv, int iw)
+{
+	struct prop_point pp;
+	enum rs_status st = prop_eval(pm, atm, iw * t->dw * RPM_PER_RAD_S, iv * t->dv, &pp);
+	t->ct[iv][iw] = pp.ct;
+	t->cp[iv][iw] = pp.cp;
+	if (iv == 0)
+		t->stall0[iw] = pp.stall_fraction;
+	return st;
 }
 
 struct proptab *proptab_create(const struct prop_model *pm, double diameter_m,
@@ -65,22 +79,20 @@ struct proptab *proptab_create(const struct prop_model *pm, double diameter_m,
 	t->rho = atm->rho_kg_per_m3;
 	t->D = diameter_m;
 	for (int iv = 0; iv < t->nv; iv++) {
-		for (int iw = 1; iw < PROPTAB_NW; iw++) {
-			struct prop_point pp;
-			if (prop_eval(pm, atm, iw * t->dw * RPM_PER_RAD_S, iv * t->dv, &pp) != RS_OK) {
+		for (int iw = 1; iw < PROPTAB_NW; iw++)
+			if (grid_node(t, pm, atm, iv, iw) != RS_OK) {
 				rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "proptab: the prop model failed");
 				free(t);
 				return NULL;
 			}
-			t->ct[iv][iw] = pp.ct;
-			t->cp[iv][iw] = pp.cp;
-		}
 		/* n -> 0 at fixed V means J -> infinity: continue the coefficient
 		 * smoothly (the loads vanish as n^2 anyway, except the V^2 drag
 		 * that a stopped rotor in an axial stream has, which is left out). */
 		t->ct[iv][0] = 2 * t->ct[iv][1] - t->ct[iv][2];
 		t->cp[iv][0] = 2 * t->cp[iv][1] - t->cp[iv][2];
 	}
+	t->stall_dw = t->dw;
+	t->stall0[0] = t->stall0[1];
 	for (int iv = -1; iv <= t->nv; iv++)
 		for (int iw = -1; iw <= PROPTAB_NW; iw++) {
 			t->gct[iv + 1][iw + 1] = node(t->ct, t->nv, iv, iw);
@@ -349,18 +361,6 @@ struct prop_model *prop_model_create_table(const struct prop *p, const struct pr
 	m->tab_rho = atm->rho_kg_per_m3;
 	if (!(m->tab = proptab_create(src, p->diameter_m, atm, omega_max_rad_s, v_max_mps, err)))
 		goto fail;
-	struct proptab *t = m->tab;
-	t->stall_dw = omega_max_rad_s / (PROPTAB_NW - 1);
-	for (int i = 1; i < PROPTAB_NW; i++) {
-		struct prop_point pp;
-		if (prop_eval(src, atm, i * t->stall_dw * 60.0 / (2.0 * M_PI), 0, &pp) != RS_OK) {
-			rs_error_set(err, RS_ESOLVE, NULL, 0, 0, "prop %s: the model failed at %.0f rpm", p->id,
-				     i * t->stall_dw * 60.0 / (2.0 * M_PI));
-			goto fail;
-		}
-		t->stall0[i] = pp.stall_fraction;
-	}
-	t->stall0[0] = t->stall0[1];
 	return m;
 fail:
 	prop_model_free(m);
