@@ -177,6 +177,7 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 	s.lim.min_flight_time_s = tmin;
 	s.lim.max_span_m = span;
 	s.lim.trims = false;
+	s.lim.reasons_only = true; /* only the passed builds are shown */
 	for (int k = 0; k < SWEEP_NOBJ; k++)
 		s.objective[k] = k == SWEEP_FLIGHT_TIME;
 	if (!(w = sweep_create(&s, db, threads, &err))) {
@@ -203,6 +204,10 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 		arr = cJSON_AddArrayToObject(root, "builds");
 	} else {
 		select_print_head(out.f, sweep_stats(w), payload, s.planets[0]->id, acc);
+	}
+	if (n > 0 && sweep_complete(w, idx, (size_t)n, threads, &err) != RS_OK) { /* the trims' tables */
+		rc = cli_report_error(&err);
+		goto done;
 	}
 	for (int k = 0; k < n; k++) {
 		struct eval_candidate c;

@@ -15,9 +15,10 @@
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
-enum rs_status eval_env_init(struct eval_env *e, const struct prop *p, const struct prop_model *src,
-			     const struct planet *pl, double altitude_m, double temperature_K,
-			     struct rs_error *err)
+/* The env's atmosphere and table range; the table itself when tabulate. */
+static enum rs_status env_setup(struct eval_env *e, const struct prop *p, const struct prop_model *src,
+				const struct planet *pl, double altitude_m, double temperature_K, bool full,
+				struct rs_error *err)
 {
 	enum rs_status st;
 	memset(e, 0, sizeof *e);
@@ -30,9 +31,39 @@ enum rs_status eval_env_init(struct eval_env *e, const struct prop *p, const str
 	    (st = planet_atmosphere(pl, altitude_m, temperature_K - e->atm.T_K, &e->atm, err)) != RS_OK)
 		return st;
 	double w_max = EVAL_TABLE_TIP_MACH * e->atm.a_mps / (0.5 * p->diameter_m);
-	double v_max = EVAL_TABLE_INFLOW_PITCH * p->pitch_m * w_max / (2 * M_PI);
+	double v_max = full ? EVAL_TABLE_INFLOW_PITCH * p->pitch_m * w_max / (2 * M_PI) : 0.0;
 	if (!(e->pm = prop_model_create_table(p, src, &e->atm, w_max, v_max, err)))
 		return err ? err->status : RS_ESOLVE;
+	e->full = full;
+	return RS_OK;
+}
+
+enum rs_status eval_env_init(struct eval_env *e, const struct prop *p, const struct prop_model *src,
+			     const struct planet *pl, double altitude_m, double temperature_K,
+			     struct rs_error *err)
+{
+	return env_setup(e, p, src, pl, altitude_m, temperature_K, true, err);
+}
+
+enum rs_status eval_env_init_static(struct eval_env *e, const struct prop *p, const struct prop_model *src,
+				    const struct planet *pl, double altitude_m, double temperature_K,
+				    struct rs_error *err)
+{
+	return env_setup(e, p, src, pl, altitude_m, temperature_K, false, err);
+}
+
+enum rs_status eval_env_complete(struct eval_env *e, const struct prop_model *src, struct rs_error *err)
+{
+	if (e->full)
+		return RS_OK;
+	double w_max = EVAL_TABLE_TIP_MACH * e->atm.a_mps / (0.5 * e->prop->diameter_m);
+	double v_max = EVAL_TABLE_INFLOW_PITCH * e->prop->pitch_m * w_max / (2 * M_PI);
+	struct prop_model *pm = prop_model_create_table(e->prop, src, &e->atm, w_max, v_max, err);
+	if (!pm)
+		return err ? err->status : RS_ESOLVE;
+	prop_model_free(e->pm);
+	e->pm = pm;
+	e->full = true;
 	return RS_OK;
 }
 
@@ -52,6 +83,7 @@ void eval_limits_default(struct eval_limits *l)
 	l->max_tip_mach = INFINITY;
 	l->current_limits = false;
 	l->trims = false;
+	l->reasons_only = false;
 }
 
 const char *eval_reason_code(enum eval_reason r)
@@ -68,6 +100,8 @@ static void reject(struct eval_result *r, enum eval_reason why, const char *fmt,
 {
 	va_list ap;
 	r->reason = why;
+	if (r->quiet) /* the caller keeps the reason only */
+		return;
 	va_start(ap, fmt);
 	vsnprintf(r->msg, sizeof r->msg, fmt, ap);
 	va_end(ap);
@@ -134,6 +168,7 @@ void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, 
 	const struct prop *p = c->env->prop;
 	const struct frame_layout *l = c->layout;
 	result_init(r);
+	r->quiet = lim->reasons_only;
 	r->stage = 1;
 	r->ns = pack_cells(c);
 	r->np = c->parallel;
@@ -212,7 +247,11 @@ static enum rs_status esc_need(const struct eval_candidate *c, const struct eval
 			       const struct pack *pack, struct esc *esc, struct rs_error *err)
 {
 	struct rotor rot = {.prop = e->prop, .model = e->pm, .motor = c->motor};
-	return design_size_esc(&rot, c->layout->n, &e->atm, pack, DESIGN_AVIONICS_W, esc, err);
+	/* stage 1's speed on the mid-charge voltage (no sag, no ESC), scaled to a full pack */
+	double guess = e == c->env && c->stat && c->stat->st == RS_OK
+			       ? 0.97 * c->stat->omega * battery_cell_ocv(1.0) / battery_cell_ocv(DESIGN_SOC_NOMINAL)
+			       : (double)NAN;
+	return design_size_esc_near(&rot, c->layout->n, &e->atm, pack, DESIGN_AVIONICS_W, guess, esc, err);
 }
 
 /* Atmosphere, pack, rotor and ESC (build_drive of design.c on the table). */
@@ -259,6 +298,10 @@ static enum rs_status build_light(const struct eval_candidate *c, struct design_
 enum rs_status eval_build(const struct eval_candidate *c, struct design_build *b, struct rs_error *err)
 {
 	enum rs_status st;
+	if (!c->env->full)
+		return rs_error_set(err, RS_EINVAL, NULL, 0, 0,
+				    "propeller %s: its table is at V = 0 only (static thrust); the trims need the "
+				    "full table (eval_env_complete)", c->env->prop->id);
 	if ((st = build_light(c, b, err)) != RS_OK)
 		return st;
 	b->pm = NULL;
@@ -385,6 +428,7 @@ void eval_stage3(const struct eval_candidate *c, struct eval_result *r)
 	static _Thread_local struct trimset ts; /* large: kept off the stack */
 	rs_error_clear(&err);
 	r->stage = 3;
+	r->quiet = false; /* stage 3's verdicts always say why */
 	if (eval_build(c, &b, &err) != RS_OK || trimset_run(&b, &ts, &err) != RS_OK) {
 		reject(r, EVAL_ERROR, "trims: %.110s", err.msg);
 		return;

@@ -43,6 +43,7 @@ struct eval_env {
 	double altitude_m;
 	struct atmosphere atm;
 	struct prop_model *pm;     /* kind "table" */
+	bool full;                 /* tabulated over the axial inflow too (else at V = 0 only) */
 };
 
 /* Tabulate src (a prop model of p, e.g. BEMT) at planet pl and altitude_m
@@ -50,6 +51,15 @@ struct eval_env {
 enum rs_status eval_env_init(struct eval_env *e, const struct prop *p, const struct prop_model *src,
 			     const struct planet *pl, double altitude_m, double temperature_K,
 			     struct rs_error *err);
+
+/* The same at V = 0 only: all that stages 1 and 2 ask (hover and full
+ * throttle are static), a 24th of the work. Its values at V = 0 are the
+ * full table's, bit for bit (the cubic convolution's weights there are 0
+ * and 1). eval_env_complete() tabulates the rest from src, for stage 3. */
+enum rs_status eval_env_init_static(struct eval_env *e, const struct prop *p, const struct prop_model *src,
+				    const struct planet *pl, double altitude_m, double temperature_K,
+				    struct rs_error *err);
+enum rs_status eval_env_complete(struct eval_env *e, const struct prop_model *src, struct rs_error *err);
 void eval_env_free(struct eval_env *e);
 
 /* Constraints; a value that does not constrain: 0 for minima, INFINITY for maxima. */
@@ -62,6 +72,7 @@ struct eval_limits {
 	double max_tip_mach;           /* at full throttle */
 	bool current_limits;           /* motor, ESC and battery ratings at full throttle */
 	bool trims;                    /* run stage 3 on candidates that pass stage 2 */
+	bool reasons_only;             /* rejections keep their reason, not their message */
 };
 
 void eval_limits_default(struct eval_limits *l);
@@ -118,7 +129,8 @@ const char *eval_reason_code(enum eval_reason r);
 struct eval_result {
 	int stage;                     /* last stage run (1..3) */
 	enum eval_reason reason;
-	char msg[120];                 /* "" when passed */
+	char msg[120];                 /* "" when passed (and with lim->reasons_only) */
+	bool quiet;                    /* lim->reasons_only of stages 1-2 */
 	int ns, np;                    /* cells in series, strings in parallel */
 	double span_m;
 	double static_tw_bound;        /* stage 1 bound */
@@ -147,7 +159,8 @@ void eval_run(const struct eval_candidate *c, const struct eval_limits *lim, str
 
 /* A design build on the shared table (what design_build makes, without a
  * new blade-element model or table): b->pm is NULL and b->tab points into
- * the env; do not call design_build_free() on it. */
+ * the env; do not call design_build_free() on it. RS_EINVAL when the env
+ * is tabulated at V = 0 only (the trims and the dynamics need the rest). */
 enum rs_status eval_build(const struct eval_candidate *c, struct design_build *b, struct rs_error *err);
 
 #endif

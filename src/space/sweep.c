@@ -132,7 +132,9 @@ struct sweep *sweep_create(const struct sweep_space *s, const struct rs_db *db, 
 		for (size_t a = 0; ok && a < s->naltitude; a++)
 			for (size_t q = 0; ok && q < s->nplanet; q++) {
 				size_t i = (size_t)k * w->G + a * s->nplanet + q;
-				ok = eval_env_init(&w->envs[i], p, src, s->planets[q], s->altitudes_m[a], NAN, &e) == RS_OK;
+				/* stages 1-2 ask for static thrust only; stage 3 the rest */
+				ok = (s->lim.trims ? eval_env_init : eval_env_init_static)(
+					     &w->envs[i], p, src, s->planets[q], s->altitudes_m[a], NAN, &e) == RS_OK;
 				w->envp[i] = &w->envs[i];
 			}
 		prop_model_free(src);
@@ -159,6 +161,52 @@ nomem:
 	rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 	sweep_free(w);
 	return NULL;
+}
+
+enum rs_status sweep_complete(struct sweep *w, const uint64_t *index, size_t n, int threads, struct rs_error *err)
+{
+	const struct sweep_space *s = &w->s;
+	bool *need = calloc(s->nprop ? s->nprop : 1, sizeof *need);
+	if (!need)
+		return rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
+	for (size_t k = 0; k < n; k++) {
+		struct sweep_digits d;
+		sweep_decode(s, index[k], &d);
+		need[d.prop] = !w->envs[d.prop * w->G].full;
+	}
+	int failed = 0;
+	struct rs_error first;
+	rs_error_clear(&first);
+	long np = (long)s->nprop;
+	(void)threads;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
+	for (long k = 0; k < np; k++) {
+		if (!need[k])
+			continue;
+		struct rs_error e;
+		rs_error_clear(&e);
+		struct prop_model *src = prop_model_create(s->props[k], "bemt", rs_db_airfoil_dir(w->db), &e);
+		bool ok = src != NULL;
+		for (size_t g = 0; ok && g < w->G; g++)
+			ok = eval_env_complete(&w->envs[(size_t)k * w->G + g], src, &e) == RS_OK;
+		prop_model_free(src);
+		if (!ok) {
+#pragma omp critical
+			{
+				if (!failed) {
+					failed = 1;
+					first = e;
+				}
+			}
+		}
+	}
+	free(need);
+	if (failed) {
+		if (err)
+			*err = first;
+		return first.status != RS_OK ? first.status : RS_ESOLVE;
+	}
+	return RS_OK;
 }
 
 const struct sweep_stats *sweep_stats(const struct sweep *w)

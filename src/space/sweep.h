@@ -151,6 +151,13 @@ struct sweep_check {
 	bool crashed;
 };
 enum rs_status sweep_run_checks(struct sweep *w, int k, int threads, struct rs_error *err);
+
+/* Without `trims`, the shared propeller tables are tabulated at V = 0 only
+ * (all that stages 1-2 use). This completes the tables of the candidates
+ * given (every altitude and planet of their props) for stage 3, the trims
+ * and the dynamics; done already for a sweep with trims. Not thread-safe:
+ * call it before evaluating those candidates in parallel. */
+enum rs_status sweep_complete(struct sweep *w, const uint64_t *index, size_t n, int threads, struct rs_error *err);
 /* The checks run (count; the array lives in the sweep), and their objective. */
 size_t sweep_checks(const struct sweep *w, const struct sweep_check **checks, enum sweep_objective *objective);
 

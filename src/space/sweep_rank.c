@@ -198,6 +198,8 @@ enum rs_status sweep_run_checks(struct sweep *w, int k, int threads, struct rs_e
 			job_rank[nj] = j + 1;
 		}
 	}
+	if ((st = sweep_complete(w, job_index, nj, threads, err)) != RS_OK) /* the dynamics need the full tables */
+		goto done;
 	long nl = (long)nj;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
 	for (long j = 0; j < nl; j++)

@@ -100,11 +100,18 @@ enum rs_status design_size_esc(const struct rotor *r, int n, const struct atmosp
 			       const struct pack *pack, double avionics_w, struct esc *out,
 			       struct rs_error *err)
 {
+	return design_size_esc_near(r, n, atm, pack, avionics_w, NAN, out, err);
+}
+
+enum rs_status design_size_esc_near(const struct rotor *r, int n, const struct atmosphere *atm,
+				    const struct pack *pack, double avionics_w, double omega_guess, struct esc *out,
+				    struct rs_error *err)
+{
 	const struct motor *m = r->motor;
 	struct rotor rot = *r;
 	double v_full = battery_pack_ocv(pack, 1.0);
 	esc_size(isfinite(m->max_current_a) ? m->max_current_a : 30.0, out);
-	double omega = NAN; /* the first pass's speed: where the second looks first */
+	double omega = omega_guess; /* then the first pass's speed: where the second looks first */
 	for (int pass = 0; pass < 2; pass++) {
 		struct rotor_op op;
 		struct bus_op bus;

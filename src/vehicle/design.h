@@ -94,6 +94,11 @@ void design_build_free(struct design_build *b);
 enum rs_status design_size_esc(const struct rotor *r, int n, const struct atmosphere *atm,
 			       const struct pack *pack, double avionics_w, struct esc *out,
 			       struct rs_error *err);
+/* The same, the full-throttle speed looked for first near omega_guess
+ * (rad/s; NAN: none): the same ESC. */
+enum rs_status design_size_esc_near(const struct rotor *r, int n, const struct atmosphere *atm,
+				    const struct pack *pack, double avionics_w, double omega_guess, struct esc *out,
+				    struct rs_error *err);
 void design_mass_budget(struct design_build *b);
 void design_finish(struct design_build *b);
 
