@@ -304,20 +304,29 @@ void proptab_eval(const struct proptab *t, double omega, double v, struct propta
  * stall fraction is tabulated at V = 0 only (linear in omega) and reported
  * at every V: axial inflow lowers the blade angles of attack, so this errs
  * on the stalled side. */
-static enum rs_status table_eval(const struct prop_model *m, const struct atmosphere *atm,
-				 double rpm, double v, struct prop_point *out)
+/* The table's coefficients and loads at (rpm, v) in atm: the arithmetic of
+ * table_eval, shared with prop_model_table_loads so both give the same bits. */
+static void table_loads(const struct prop_model *m, const struct atmosphere *atm, double rpm, double v,
+			double *ct, double *cp, double *thrust_N, double *torque_Nm)
 {
 	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D, rho = atm->rho_kg_per_m3;
 	double thrust, torque; /* values only: the point needs no slopes */
 	proptab_loads(m->tab, omega, v, &thrust, &torque);
 	double D4 = D * D * D * D, nn = n * n;
+	*ct = thrust / (m->tab_rho * nn * D4);
+	*cp = torque * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
+	*thrust_N = *ct * rho * nn * D4;
+	*torque_Nm = *cp * rho * nn * D4 * D / (2.0 * M_PI);
+}
+
+static enum rs_status table_eval(const struct prop_model *m, const struct atmosphere *atm,
+				 double rpm, double v, struct prop_point *out)
+{
+	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D;
+	table_loads(m, atm, rpm, v, &out->ct, &out->cp, &out->thrust_N, &out->torque_Nm);
 	out->rpm = rpm;
 	out->speed_mps = v;
 	out->J = v / (n * D);
-	out->ct = thrust / (m->tab_rho * nn * D4);
-	out->cp = torque * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
-	out->thrust_N = out->ct * rho * nn * D4;
-	out->torque_Nm = out->cp * rho * nn * D4 * D / (2.0 * M_PI);
 	out->power_W = out->torque_Nm * omega;
 	out->efficiency = (v > 0 && out->cp > 0) ? out->J * out->ct / out->cp : 0.0;
 	out->figure_of_merit = (v == 0 && out->ct > 0 && out->cp > 0)
@@ -365,6 +374,16 @@ struct prop_model *prop_model_create_table(const struct prop *p, const struct pr
 fail:
 	prop_model_free(m);
 	return NULL;
+}
+
+bool prop_model_table_loads(const struct prop_model *m, const struct atmosphere *atm, double rpm, double v,
+			    double *thrust_N, double *torque_Nm)
+{
+	if (m->ops != &ops_table)
+		return false;
+	double ct, cp;
+	table_loads(m, atm, rpm, v, &ct, &cp, thrust_N, torque_Nm);
+	return true;
 }
 
 const struct proptab *prop_model_table(const struct prop_model *m)

@@ -63,4 +63,10 @@ struct prop_model *prop_model_create_table(const struct prop *p, const struct pr
  * the model. */
 const struct proptab *prop_model_table(const struct prop_model *m);
 
+/* A table model's thrust and torque at (rpm, v) in atm, the same bits as
+ * prop_eval's, without the rest of the point (for the speed solves); false
+ * when m is not a table model. */
+bool prop_model_table_loads(const struct prop_model *m, const struct atmosphere *atm, double rpm, double v,
+			    double *thrust_N, double *torque_Nm);
+
 #endif

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "drive.h"
+#include "proptab.h"
 #include "root.h"
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
@@ -27,7 +28,9 @@ struct speed_ctx {
 
 static double prop_torque(const struct speed_ctx *c, double omega, struct prop_point *pp)
 {
-	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN);
+	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN), thrust, torque;
+	if (prop_model_table_loads(c->r->model, c->atm, rpm, c->v_axial, &thrust, &torque))
+		return torque; /* a table: its torque alone, the same bits */
 	enum rs_status st = prop_eval(c->r->model, c->atm, rpm, c->v_axial, pp);
 	if (st != RS_OK)
 		return NAN;
@@ -54,7 +57,9 @@ static double thrust_error(double omega, void *vctx)
 {
 	struct speed_ctx *c = vctx;
 	struct prop_point pp;
-	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN);
+	double rpm = fmax(omega * RPM_PER_RAD_S, ROTOR_RPM_MIN), thrust, torque;
+	if (prop_model_table_loads(c->r->model, c->atm, rpm, c->v_axial, &thrust, &torque))
+		return thrust - c->target; /* a table: its thrust alone, the same bits */
 	if (prop_eval(c->r->model, c->atm, rpm, c->v_axial, &pp) != RS_OK)
 		return NAN;
 	return pp.thrust_N - c->target;
