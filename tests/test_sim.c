@@ -576,9 +576,10 @@ static void test_rotor_out_reference(void **state)
 	assert_close(dp, 0, 0, 1e-4);
 	assert_close(dq, 0, 0, 1e-5);
 	assert_close(dw, 0, 0, 1e-4 * wmax);
-	/* no restart but the failure's: the quaternion norm stays within rtol */
+	/* no restart but the failure's: the quaternion norm error stays below
+	 * the renormalisation threshold, rtol / 100 */
 	assert_int_equal(rf.reinits, 1);
-	assert_true(rf.max_quat_norm_error < 1e-6);
+	assert_true(rf.max_quat_norm_error < SIM_QUAT_RTOL_FRACTION * 1e-6);
 	design_build_free(&b);
 }
 

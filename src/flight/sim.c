@@ -257,10 +257,9 @@ enum rs_status sim_run(const struct dyn_model *m, const struct sim_config *c, co
 	double Tc = c->ctrl_period_s > 0 ? c->ctrl_period_s : SIM_CTRL_PERIOD_DEFAULT_S;
 	double To = c->output_period_s;
 	double rtol = c->rtol > 0 ? c->rtol : SIM_RTOL_DEFAULT;
-	/* the norm error of q is an integration error: below rtol (the error
-	 * control's bound on a unit quaternion's components) a renormalisation
-	 * would only cost a restart at order 1 */
-	double qtol = fmax(SIM_QUAT_TOL, rtol);
+	/* the norm error of q grows with the integration's global error; a
+	 * renormalisation costs a restart at order 1 (sim.h) */
+	double qtol = fmax(SIM_QUAT_TOL, SIM_QUAT_RTOL_FRACTION * rtol);
 	double as = c->atol_scale > 0 ? c->atol_scale : 1.0;
 	long maxsteps = c->max_steps_per_period > 0 ? c->max_steps_per_period : 50000;
 	bool bdf = c->method == SIM_BDF;

@@ -12,13 +12,15 @@
  *  - the attitude quaternion: the RHS rotates with q/|q|, and the state's
  *    quaternion is renormalised (then CVodeReInit, since the state changed)
  *    at a controller step where its norm error exceeds max(SIM_QUAT_TOL,
- *    rtol), after an event, and at every controller step in
- *    SIM_RESTART_REINIT mode. A restart at every step was measured to cost
- *    5-8x the RHS evaluations and 3-4 digits of conservation (CVODE
+ *    SIM_QUAT_RTOL_FRACTION rtol), after an event, and at every controller
+ *    step in SIM_RESTART_REINIT mode. A restart at every step was measured
+ *    to cost 5-8x the RHS evaluations and 3-4 digits of conservation (CVODE
  *    restarts at order 1), so the default lets the tolerances hold the norm
- *    (atol 1e-12 on q); below rtol the norm error is within what the error
- *    control admits for q's components, and a restart would cost more than
- *    the error it removes;
+ *    (atol 1e-12 on q). At the scenarios' rtol 1e-6 a fixed 1e-10 restarted
+ *    a hexacopter's rotor-out run at a quarter of its controller steps; at
+ *    rtol / 100 it needs none, while a quadcopter spinning at 12 000 deg/s
+ *    after a rotor loss still restarts where its norm error grows (without
+ *    those restarts its spin rate's global error grew from 6e-6 to 5e-5);
  *  - the ESC lag states (dyn.h, esc_tau_s > 0) are not integrated: under
  *    the command held since the last controller time t0 they are
  *    x(t) = u + (x(t0) - u) exp(-(t - t0) / tau), exactly; CVODE integrates
@@ -54,8 +56,8 @@
 
 #define SIM_RTOL_DEFAULT 1e-10
 #define SIM_CTRL_PERIOD_DEFAULT_S 0.004   /* 250 Hz, a usual flight-controller rate */
-#define SIM_QUAT_TOL 1e-10                /* least quaternion norm error that triggers a renormalisation
-					     (the run uses max(SIM_QUAT_TOL, rtol)) */
+#define SIM_QUAT_TOL 1e-10                /* least quaternion norm error that triggers a renormalisation */
+#define SIM_QUAT_RTOL_FRACTION 1e-2       /* ... and the run's threshold, max(SIM_QUAT_TOL, this * rtol) */
 
 enum sim_method {
 	SIM_ADAMS = 0,   /* Adams-Moulton, fixed-point nonlinear iteration (default) */
