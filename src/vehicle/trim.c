@@ -843,9 +843,12 @@ static enum rs_status least_power_at(const struct trim_vehicle *tv, const struct
 
 /* A "max" case: SLSQP on the value directly; its answer is then checked by
  * trying the fixed-value case a little beyond it (bisection upward if that
- * still trims, or from zero if SLSQP found nothing), and finally re-solved
- * as the fixed-value case at the maximum with power as the objective, so
- * that the rotor speeds reported are the least-power ones. */
+ * still trims, or from zero if SLSQP found nothing; the probes only say
+ * whether they trim, no reason for a failure is worked out), and finally
+ * re-solved as the fixed-value case at the maximum with power as the
+ * objective (least_power_at: cold, then warm from the direct maximum, then
+ * with the COBYLA fallback), so that the rotor speeds reported are the
+ * least-power ones. */
 static enum rs_status solve_max(const struct trim_vehicle *tv, const struct trim_case *c,
 				struct trim_result *out, struct rs_error *err)
 {
