@@ -808,7 +808,7 @@ static double case_value(const struct trim_case *c, const struct trim_result *r)
  * when it trims, the full solve would give the very same result), then
  * warm-started from the direct maximum at (which satisfies f's balance to the
  * residual tolerance, on its speed bounds; its result counts only if it
- * draws less power than at), and only then the full solve with the COBYLA
+ * draws less power than at, by more than 1e-9), and only then the full solve with the COBYLA
  * fallback from the start point. r gets the result; not trimmed: keep at. */
 static enum rs_status least_power_at(const struct trim_vehicle *tv, const struct trim_case *f,
 				     const struct trim_result *at, struct trim_result *r, int *evals,
@@ -831,8 +831,10 @@ static enum rs_status least_power_at(const struct trim_vehicle *tv, const struct
 		return st;
 	*evals += r->evaluations;
 	if (r->trimmed) {
-		/* SLSQP may end elsewhere at more power: at is a trim of f too */
-		r->trimmed = r->electric_power_w < at->electric_power_w;
+		/* SLSQP may end elsewhere at more power, or at the same point to
+		 * within its tolerance: at is a trim of f too and stays unless
+		 * the power falls by more than 1e-9 */
+		r->trimmed = r->electric_power_w < at->electric_power_w * (1 - 1e-9);
 		return RS_OK;
 	}
 	if ((st = solve_direct(tv, f, &VERDICT, r, err)) != RS_OK)
