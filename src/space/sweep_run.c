@@ -136,9 +136,11 @@ static void account(struct sweep *w, uint64_t index, const struct eval_result *r
 		*ok = false;
 }
 
-/* Evaluate [b0, b0 + n) into out[0..n), chunks in parallel. */
-static void eval_range(const struct sweep *w, uint64_t b0, uint64_t n, struct eval_result *out, int threads,
-		       uint64_t chunk)
+/* Evaluate [b0, b0 + n) into out[0..n), chunks in parallel. With txt, each
+ * chunk's CSV rows are formatted there too, into txt[k] (len[k] bytes; NULL
+ * when the memory stream could not be made: the writer formats that chunk). */
+static void eval_range_csv(const struct sweep *w, uint64_t b0, uint64_t n, struct eval_result *out, int threads,
+			   uint64_t chunk, char **txt, size_t *len)
 {
 	long nchunks = (long)((n + chunk - 1) / chunk);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -149,8 +151,29 @@ static void eval_range(const struct sweep *w, uint64_t b0, uint64_t n, struct ev
 			sweep_candidate(w, b0 + i, &c);
 			eval_run(&c, &w->s.lim, &out[i]);
 		}
+		if (!txt)
+			continue;
+		FILE *m = open_memstream(&txt[k], &len[k]);
+		if (!m) {
+			txt[k] = NULL;
+			continue;
+		}
+		for (uint64_t i = c0; i < c1; i++)
+			sweep_csv_row(m, w, b0 + i, &out[i]);
+		if (fclose(m) != 0) {
+			free(txt[k]);
+			txt[k] = NULL;
+		}
 	}
 }
+
+#ifdef RS_MPI
+static void eval_range(const struct sweep *w, uint64_t b0, uint64_t n, struct eval_result *out, int threads,
+		       uint64_t chunk)
+{
+	eval_range_csv(w, b0, n, out, threads, chunk, NULL, NULL);
+}
+#endif
 
 #ifdef RS_MPI
 /* A block [b0, b0 + n) split among the ranks as shards split the space:
@@ -267,6 +290,8 @@ enum rs_status sweep_run(struct sweep *w, const struct sweep_run_opts *o, struct
 	double t0 = now_s(), last_ckpt = t0, last_prog = 0, base_s = 0;
 	uint64_t base_n = 0;
 	struct eval_result *buf = NULL;
+	char **txt = NULL; /* each chunk's CSV rows, formatted in parallel */
+	size_t *txt_len = NULL;
 	bool ok = true, tty = o->progress && isatty(STDERR_FILENO);
 	w->next = begin;
 	w->begin = begin;
@@ -287,24 +312,36 @@ enum rs_status sweep_run(struct sweep *w, const struct sweep_run_opts *o, struct
 	} else if (o->csv) {
 		sweep_csv_header(o->csv);
 	}
-	if (!(buf = malloc(block * sizeof *buf))) {
+	size_t nchunk = (size_t)(block / chunk) + 1;
+	if (!(buf = malloc(block * sizeof *buf)) || !(txt = calloc(nchunk, sizeof *txt)) ||
+	    !(txt_len = calloc(nchunk, sizeof *txt_len))) {
 		st = rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 		goto out;
 	}
 	w->st.stopped = false;
 	while (w->next < end) {
 		uint64_t b0 = w->next, n = end - b0 < block ? end - b0 : block;
+		bool pre = false; /* rows formatted by the evaluating threads */
 		if (nranks > 1) {
 			if ((st = mpi_block(w, b0, n, buf, threads, chunk, err)) != RS_OK)
 				break;
 		} else {
-			eval_range(w, b0, n, buf, threads, chunk);
+			pre = o->csv != NULL;
+			eval_range_csv(w, b0, n, buf, threads, chunk, pre ? txt : NULL, txt_len);
 		}
-		for (uint64_t i = 0; i < n; i++) {
-			uint64_t idx = b0 + i;
-			if (o->csv)
-				sweep_csv_row(o->csv, w, idx, &buf[i]);
-			account(w, idx, &buf[i], &buf[i - idx % G], &ok);
+		for (uint64_t c0 = 0; c0 < n; c0 += chunk) { /* in index order */
+			uint64_t c1 = c0 + chunk < n ? c0 + chunk : n;
+			size_t k = (size_t)(c0 / chunk);
+			if (o->csv && pre && txt[k]) {
+				fwrite(txt[k], 1, txt_len[k], o->csv);
+				free(txt[k]);
+				txt[k] = NULL;
+			} else if (o->csv) {
+				for (uint64_t i = c0; i < c1; i++)
+					sweep_csv_row(o->csv, w, b0 + i, &buf[i]);
+			}
+			for (uint64_t i = c0; i < c1; i++)
+				account(w, b0 + i, &buf[i], &buf[i - (b0 + i) % G], &ok);
 		}
 		w->next = b0 + n;
 		double t = now_s();
@@ -349,6 +386,10 @@ enum rs_status sweep_run(struct sweep *w, const struct sweep_run_opts *o, struct
 	}
 out:
 	free(buf);
+	for (size_t k = 0; txt && k < (size_t)(block / chunk) + 1; k++)
+		free(txt[k]); /* a block left by an error */
+	free(txt);
+	free(txt_len);
 	if (nranks > 1) /* the other ranks stop too */
 		mpi_done(w);
 	return st;
