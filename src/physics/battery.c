@@ -141,11 +141,14 @@ enum rs_status battery_flight_time_stepwise(const struct pack *p, battery_load_f
  * Lobatto points x_k = cos(pi k / m), k = 0..m (a_0 and a_m halved). */
 static void cheb_coeffs(const double *g, int m, double *a)
 {
+	double c[2 * BATTERY_CHEB_MAX]; /* cos(pi i / m): cos(pi j k / m) = c[j k mod 2m] */
+	for (int i = 0; i < 2 * m; i++)
+		c[i] = cos(M_PI * i / m);
 	for (int j = 0; j <= m; j++) {
 		double sum = 0;
 		for (int k = 0; k <= m; k++) {
 			double w = (k == 0 || k == m) ? 0.5 : 1.0;
-			sum += w * g[k] * cos(M_PI * (double)(j * k) / m);
+			sum += w * g[k] * c[(j * k) % (2 * m)];
 		}
 		a[j] = 2.0 * sum / m;
 	}
