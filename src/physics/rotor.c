@@ -331,13 +331,16 @@ static bool held_bus_newton(const struct rotor *r, const struct rotor_hold *h, i
 {
 	const struct esc *e = &r->esc;
 	double Rp = pack->r_ohm, v = v_oc;
+	/* the motor's current and terminal voltage do not depend on the bus:
+	 * drive_at_torque's, once; only the duty follows V */
+	struct drive_op d0;
+	drive_at_torque(r->motor, e, v_oc, h->omega, h->pp.torque_Nm, &d0);
+	double i = d0.current_a, vm = d0.motor_voltage_v, vf = i > 0 ? e->diode_v : 0.0;
 	for (int it = 0; it < 30; it++) {
-		struct drive_op d;
-		drive_at_torque(r->motor, e, v, h->omega, h->pp.torque_Nm, &d);
-		double i = d.current_a, dc = d.duty, vf = i > 0 ? e->diode_v : 0.0;
+		double t = esc_throttle(e, v, vm, i), dc = esc_duty(e, t), ib = esc_bus_current(e, t, v, i);
 		double dd = -dc / (v + vf), q = dc * (1 - dc), G = e->pwm_g_s;
 		double dIb = i * dd + G * q * q + 2 * G * v * q * (1 - 2 * dc) * dd;
-		double hv = v - v_oc + Rp * (n * d.bus_current_a + avionics_w / v);
+		double hv = v - v_oc + Rp * (n * ib + avionics_w / v);
 		double dh = 1 + Rp * (n * dIb - avionics_w / (v * v));
 		if (!(dh > 0))
 			return false;
