@@ -309,14 +309,16 @@ void proptab_eval(const struct proptab *t, double omega, double v, struct propta
 static void table_loads(const struct prop_model *m, const struct atmosphere *atm, double rpm, double v,
 			double *ct, double *cp, double *thrust_N, double *torque_Nm)
 {
-	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D, rho = atm->rho_kg_per_m3;
+	double n = rpm / 60.0, omega = 2.0 * M_PI * n, D = m->D, k = atm->rho_kg_per_m3 / m->tab_rho;
 	double thrust, torque; /* values only: the point needs no slopes */
 	proptab_loads(m->tab, omega, v, &thrust, &torque);
-	double D4 = D * D * D * D, nn = n * n;
-	*ct = thrust / (m->tab_rho * nn * D4);
-	*cp = torque * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
-	*thrust_N = *ct * rho * nn * D4;
-	*torque_Nm = *cp * rho * nn * D4 * D / (2.0 * M_PI);
+	*thrust_N = thrust * k; /* the loads scale with the density at fixed coefficients */
+	*torque_Nm = torque * k;
+	if (ct) {
+		double D4 = D * D * D * D, nn = n * n;
+		*ct = thrust / (m->tab_rho * nn * D4);
+		*cp = torque * 2.0 * M_PI / (m->tab_rho * nn * D4 * D);
+	}
 }
 
 static enum rs_status table_eval(const struct prop_model *m, const struct atmosphere *atm,
@@ -381,8 +383,7 @@ bool prop_model_table_loads(const struct prop_model *m, const struct atmosphere 
 {
 	if (m->ops != &ops_table)
 		return false;
-	double ct, cp;
-	table_loads(m, atm, rpm, v, &ct, &cp, thrust_N, torque_Nm);
+	table_loads(m, atm, rpm, v, NULL, NULL, thrust_N, torque_Nm);
 	return true;
 }
 
