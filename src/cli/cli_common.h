@@ -175,5 +175,11 @@ int cli_default_threads(void);
 void cli_side_path(const char *out, const char *what, char *path, size_t size);
 struct sweep;
 int cli_write_side(const char *out, const char *what, const struct sweep *w);
+/* --checks K | pareto (sweep, merge): *k -1 when not given. 0, or the usage
+ * error's exit status. */
+int cli_opt_checks(const struct opts *o, int *k, bool *pareto);
+/* The closed-loop checks of the fronts (pareto) or of the top k: 0, or the
+ * exit status (the message printed). */
+int cli_run_checks(struct sweep *w, int k, bool pareto, int threads);
 
 #endif

@@ -42,7 +42,7 @@
 
 static const char merge_help[] =
 	"usage: rotorsizer merge SHARD.csv... --out FILE.csv [--space SPACE.ini [--top K]\n"
-	"                        [--checks K] [--threads N]]\n"
+	"                        [--checks K|pareto] [--threads N]]\n"
 	"Join the CSV streams of 'sweep --shard I/N' runs (in any order) into the\n"
 	"stream of the whole sweep: one header, the rows in index order. With the\n"
 	"sweep's space file (and its --top), also the side files of the whole sweep\n"
@@ -56,8 +56,9 @@ static const struct optdef merge_opts[] = {{"help", false}, {"out", true}, {"spa
 static int merge_side(const struct opts *o, const struct globals *g, const char *const *paths, int n)
 {
 	int rc = CLI_OK, top = 0, checks = -1, threads = cli_default_threads();
+	bool pareto = false;
 	if ((rc = cli_opt_int(o, "top", 1, SWEEP_MAX_TOP, &top)) || (rc = cli_opt_int(o, "threads", 1, 1024, &threads)) ||
-	    (rc = cli_opt_int(o, "checks", 0, SWEEP_MAX_TOP, &checks)))
+	    (rc = cli_opt_checks(o, &checks, &pareto)))
 		return rc;
 	struct rs_error err;
 	rs_error_clear(&err);
@@ -73,7 +74,7 @@ static int merge_side(const struct opts *o, const struct globals *g, const char 
 	}
 	if (top)
 		s.top = top;
-	if (!cli_opt(o, "checks"))
+	if (checks < 0)
 		checks = s.top;
 	if (!(w = sweep_create(&s, db, threads, &err))) {
 		rc = cli_report_error(&err);
@@ -92,13 +93,12 @@ static int merge_side(const struct opts *o, const struct globals *g, const char 
 				 (unsigned long long)sweep_stats(w)->evaluated, (unsigned long long)sweep_size(&s));
 		goto done;
 	}
-	if (sweep_run_checks(w, checks, threads, &err) != RS_OK) {
-		rc = cli_report_error(&err);
+	if ((rc = cli_run_checks(w, checks, pareto, threads)))
 		goto done;
-	}
 	const char *out = cli_opt(o, "out");
 	if ((rc = cli_write_side(out, "top.csv", w)) || (rc = cli_write_side(out, "pareto.csv", w)) ||
-	    (checks > 0 && (rc = cli_write_side(out, "checks.csv", w))) || (rc = cli_write_side(out, "summary.json", w)))
+	    ((pareto || checks > 0) && (rc = cli_write_side(out, "checks.csv", w))) ||
+	    (rc = cli_write_side(out, "summary.json", w)))
 		goto done;
 done:
 	sweep_free(w);

@@ -42,18 +42,23 @@
 
 static const char select_help[] =
 	"usage: rotorsizer select --payload M [--min-flight-time T] [--planet P]\n"
-	"                         [--frames LIST] [--max-span L] [--top K] [--json] [--threads N]\n"
+	"                         [--frames LIST] [--max-span L] [--rotor-out] [--top K]\n"
+	"                         [--json] [--threads N]\n"
 	"Complete builds from the whole database for a payload, ranked by hover flight\n"
 	"time: every motor, prop and battery (its own cells, one string) on the frames\n"
 	"(default quad-x,hex-x,octo-x), with thrust-to-weight >= 2, hover throttle <= 80 %,\n"
 	"tip Mach <= 0.85 and the motor, ESC and battery ratings held at full throttle;\n"
-	"the trims and control margins of the top K (default 10). Ids as in the\n"
-	"databases: 'rotorsizer point --frame F --motor M --prop P --battery B --payload M'\n"
-	"takes a build back.\n";
+	"the trims and control margins of the top K (default 10), and the closed-loop\n"
+	"checks of 'rotorsizer check' (hover, climb, tilt, every rotor out) of the best.\n"
+	"--rotor-out keeps only builds that stay controllable after any single rotor\n"
+	"failure (every failure trimmed, a positive 3-D margin with yaw given up; the\n"
+	"trims run on every candidate that passes the rest). Ids as in the databases:\n"
+	"'rotorsizer point --frame F --motor M --prop P --battery B --payload M' takes a\n"
+	"build back.\n";
 
 static const struct optdef select_opts[] = {
 	{"help", false}, {"payload", true}, {"min-flight-time", true}, {"planet", true}, {"frames", true},
-	{"max-span", true}, {"top", true}, {"json", false}, {"threads", true}, {NULL, false}};
+	{"max-span", true}, {"rotor-out", false}, {"top", true}, {"json", false}, {"threads", true}, {NULL, false}};
 
 #define SELECT_MIN_TW 2.0
 
@@ -134,6 +139,41 @@ static void select_print_row(FILE *f, const struct eval_candidate *c, const stru
 		isfinite(r->max_tilt_deg) ? r->max_tilt_deg : 0.0, isfinite(r->climb_rate_mps) ? r->climb_rate_mps : 0.0, rotxt);
 }
 
+/* The closed-loop checks of the best build (sweep_run_checks on the top 1):
+ * a "checks" object in the JSON, or verdict lines after the table. */
+static void select_print_checks(FILE *f, cJSON *root, const struct sweep *w)
+{
+	const struct sweep_check *ck;
+	size_t n = sweep_checks(w, &ck, NULL);
+	if (n == 0)
+		return;
+	cJSON *arr = NULL;
+	if (root) {
+		cJSON *chk = cJSON_AddObjectToObject(root, "checks");
+		cJSON_AddNumberToObject(chk, "rank", 1);
+		arr = cJSON_AddArrayToObject(chk, "scenarios");
+	} else {
+		fputs("closed-loop checks of build 1 (as 'rotorsizer check'):\n", f);
+	}
+	for (size_t i = 0; i < n; i++) {
+		const struct sweep_check *k = &ck[i];
+		if (!arr) {
+			fprintf(f, "%-14s %-24s %s\n", k->scenario, k->verdict, k->detail);
+			continue;
+		}
+		cJSON *e = cJSON_CreateObject();
+		cJSON_AddStringToObject(e, "scenario", k->scenario);
+		cJSON_AddStringToObject(e, "verdict", k->verdict);
+		cJSON_AddStringToObject(e, "detail", k->detail);
+		rs_json_num(e, "altitude_loss_m", k->altitude_loss_m);
+		rs_json_num(e, "max_tilt_deg", k->max_tilt_deg);
+		rs_json_num(e, "final_yaw_rate_dps", k->final_yaw_rate_dps);
+		rs_json_num(e, "climb_rate_mps", k->climb_rate_mps);
+		cJSON_AddBoolToObject(e, "crashed", k->crashed);
+		cJSON_AddItemToArray(arr, e);
+	}
+}
+
 int cmd_select(int argc, char **argv, const struct globals *g)
 {
 	struct opts o;
@@ -177,6 +217,7 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 	s.lim.min_flight_time_s = tmin;
 	s.lim.max_span_m = span;
 	s.lim.trims = false;
+	s.lim.rotor_out = cli_flag(&o, "rotor-out"); /* stage 3 on every stage-2 survivor */
 	for (int k = 0; k < SWEEP_NOBJ; k++)
 		s.objective[k] = k == SWEEP_FLIGHT_TIME;
 	if (!(w = sweep_create(&s, db, threads, &err))) {
@@ -208,12 +249,18 @@ int cmd_select(int argc, char **argv, const struct globals *g)
 		struct eval_candidate c;
 		struct eval_result r = res[k];
 		sweep_candidate(w, idx[k], &c);
-		eval_stage3(&c, &r);
+		if (r.stage < 3) /* with --rotor-out the sweep ran it */
+			eval_stage3(&c, &r);
 		if (arr)
 			cJSON_AddItemToArray(arr, select_build_json(&c, &r, k + 1, payload));
 		else
 			select_print_row(out.f, &c, &r, k + 1);
 	}
+	if (n > 0 && sweep_run_checks(w, 1, threads, &err) != RS_OK) {
+		rc = cli_report_error(&err);
+		goto done;
+	}
+	select_print_checks(out.f, root, w);
 	if (root)
 		cli_json_print(out.f, root);
 	else if (n == 0)

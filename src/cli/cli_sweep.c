@@ -44,7 +44,7 @@
 
 static const char sweep_help[] =
 	"usage: rotorsizer sweep SPACE.ini [--out FILE.csv] [--top K] [--threads N]\n"
-	"                        [--checkpoint FILE [--resume]] [--shard I/N] [--checks K]\n"
+	"                        [--checkpoint FILE [--resume]] [--shard I/N] [--checks K|pareto]\n"
 	"Evaluate every candidate of a design space (doc/sweep.md): static screening,\n"
 	"then hover, full throttle, limits and flight time, then the trims and control\n"
 	"margins. One CSV row per candidate, in index order (stdout without --out);\n"
@@ -56,7 +56,8 @@ static const char sweep_help[] =
 	"I-th of N contiguous parts (whole vehicles); 'rotorsizer merge' joins them.\n"
 	"--checks K flies the closed-loop checks of 'rotorsizer check' (hover, climb,\n"
 	"tilt, every rotor out) on the top K of each planet (default: the space's top,\n"
-	"0 for none; a shard's default is 0) into FILE-checks.csv and the summary.\n"
+	"0 for none; a shard's default is 0), --checks pareto on every member of each\n"
+	"planet's Pareto front, into FILE-checks.csv and the summary.\n"
 	"Built with MPI=1, 'mpirun -np N rotorsizer sweep ...' splits the work among\n"
 	"the ranks; rank 0 writes the same output.\n";
 
@@ -118,6 +119,34 @@ int cli_write_side(const char *out, const char *what, const struct sweep *w)
 		return CLI_FAIL;
 	}
 	return CLI_OK;
+}
+
+int cli_opt_checks(const struct opts *o, int *k, bool *pareto)
+{
+	const char *v = cli_opt(o, "checks");
+	*k = -1;
+	*pareto = false;
+	if (!v)
+		return 0;
+	if (strcmp(v, "pareto") == 0) {
+		*pareto = true;
+		return 0;
+	}
+	char *end;
+	errno = 0;
+	long n = strtol(v, &end, 10);
+	if (end == v || *end || errno || n < 0 || n > SWEEP_MAX_TOP)
+		return cli_usage_error("option --checks: expected a count 0..%d or 'pareto', got \"%s\"", SWEEP_MAX_TOP, v);
+	*k = (int)n;
+	return 0;
+}
+
+int cli_run_checks(struct sweep *w, int k, bool pareto, int threads)
+{
+	struct rs_error err;
+	rs_error_clear(&err);
+	enum rs_status st = pareto ? sweep_run_checks_pareto(w, threads, &err) : sweep_run_checks(w, k, threads, &err);
+	return st == RS_OK ? 0 : cli_report_error(&err);
 }
 
 static void sweep_summary_text(FILE *f, const struct sweep_space *s, const struct sweep *w)
@@ -184,8 +213,11 @@ static void sweep_summary_text(FILE *f, const struct sweep_space *s, const struc
 			if (v < nv)
 				count[v]++;
 		}
-		fprintf(f, "checks on %s (top %d by %s): %d scenarios:", s->planets[p]->id, ncand,
-			sweep_objective_name(obj), ns);
+		if (strcmp(sweep_checks_source(w), "pareto") == 0)
+			fprintf(f, "checks on %s (Pareto front, %d members): %d scenarios:", s->planets[p]->id, ncand, ns);
+		else
+			fprintf(f, "checks on %s (top %d by %s): %d scenarios:", s->planets[p]->id, ncand,
+				sweep_objective_name(obj), ns);
 		for (int v = 0; v < nv; v++)
 			fprintf(f, "%s %s %d", v ? "," : "", verdict[v], count[v]);
 		fputc('\n', f);
@@ -251,17 +283,16 @@ static int sweep_open_out(const char *out, const struct sweep_run_opts *ro, char
  * checks of the top K first (checks; a shard's top is not the sweep's: merge
  * runs them), a shard's rankings and fronts (for merge --space), top,
  * pareto, checks and the summary. 0, or the exit status. */
-static int sweep_side_files(const char *out, struct sweep *w, bool shard, int checks, int threads)
+static int sweep_side_files(const char *out, struct sweep *w, bool shard, int checks, bool pareto, int threads)
 {
-	struct rs_error err;
 	int rc;
-	rs_error_clear(&err);
-	if (sweep_run_checks(w, checks, threads, &err) != RS_OK)
-		return cli_report_error(&err);
+	if ((rc = cli_run_checks(w, checks, pareto, threads)))
+		return rc;
 	if (shard && (rc = cli_write_side(out, "state.bin", w)))
 		return rc;
 	if ((rc = cli_write_side(out, "top.csv", w)) || (rc = cli_write_side(out, "pareto.csv", w)) ||
-	    (checks > 0 && (rc = cli_write_side(out, "checks.csv", w))) || (rc = cli_write_side(out, "summary.json", w)))
+	    ((pareto || checks > 0) && (rc = cli_write_side(out, "checks.csv", w))) ||
+	    (rc = cli_write_side(out, "summary.json", w)))
 		return rc;
 	return 0;
 }
@@ -275,11 +306,10 @@ static int sweep_main(int argc, char **argv, const struct globals *g, int rank)
 	if (o.npos != 1)
 		return cli_usage_error("sweep: expected one space file (see 'rotorsizer sweep --help')");
 	int top = 0, threads = cli_default_threads(), si = 0, sn = 0, checks = -1;
+	bool pareto = false;
 	if ((rc = cli_opt_int(&o, "top", 1, SWEEP_MAX_TOP, &top)) || (rc = cli_opt_int(&o, "threads", 1, 1024, &threads)) ||
-	    (rc = cli_opt_int(&o, "checks", 0, SWEEP_MAX_TOP, &checks)))
+	    (rc = cli_opt_checks(&o, &checks, &pareto)))
 		return rc;
-	if (!cli_opt(&o, "checks"))
-		checks = -1;
 	if (cli_opt(&o, "shard")) {
 		char extra;
 		if (sscanf(cli_opt(&o, "shard"), "%d/%d%c", &si, &sn, &extra) != 2 || sn < 1 || si < 1 || si > sn)
@@ -381,7 +411,8 @@ static int sweep_main(int argc, char **argv, const struct globals *g, int rank)
 			goto done;
 		if (ro.checkpoint)
 			remove(ro.checkpoint);
-		if ((rc = sweep_side_files(cli_opt(&o, "out"), w, sn > 0, checks < 0 ? (sn ? 0 : s.top) : checks, threads)))
+		if ((rc = sweep_side_files(cli_opt(&o, "out"), w, sn > 0, checks < 0 ? (sn ? 0 : s.top) : checks, pareto,
+					   threads)))
 			goto done;
 		sweep_summary_text(stdout, &s, w);
 	} else if (fflush(stdout) != 0) {

@@ -52,6 +52,7 @@ void eval_limits_default(struct eval_limits *l)
 	l->max_tip_mach = INFINITY;
 	l->current_limits = false;
 	l->trims = false;
+	l->rotor_out = false;
 }
 
 const char *eval_reason_code(enum eval_reason r)
@@ -59,7 +60,7 @@ const char *eval_reason_code(enum eval_reason r)
 	static const char *const codes[EVAL_NREASONS] = {
 		"pass", "cells", "prop-size", "span", "auw-bound", "static-thrust", "bus", "auw",
 		"thrust-to-weight", "motor-current", "esc-current", "battery-current", "tip-mach",
-		"no-hover", "hover-throttle", "flight-time", "trim", "error"};
+		"no-hover", "hover-throttle", "flight-time", "trim", "rotor-out", "error"};
 	return r >= 0 && r < EVAL_NREASONS ? codes[r] : "?";
 }
 
@@ -375,15 +376,33 @@ void eval_stage3(const struct eval_candidate *c, struct eval_result *r)
 	r->climb_rate_mps = ts.max_climb.trim.trimmed ? ts.max_climb.trim.climb_mps : (double)NAN;
 	r->max_speed_mps = ts.max_speed.trim.trimmed ? ts.max_speed.trim.speed_mps : (double)NAN;
 	double weight = b.mass.total_kg * b.atm.g_mps2, margin = INFINITY;
-	int ok = 0;
+	int ok = 0, trimmed = 0, worst = 0;
 	for (int i = 0; i < ts.n_out; i++) {
 		const struct trimset_case *tc = &ts.rotor_out[i];
 		double a = tc->trim.trimmed && isfinite(tc->acai_no_yaw) ? tc->acai_no_yaw : 0.0;
-		margin = fmin(margin, a / weight);
+		if (a / weight < margin)
+			margin = a / weight, worst = i + 1;
 		ok += tc->trim.trimmed && tc->verdict == TS_CONTROLLABLE;
+		trimmed += tc->trim.trimmed;
 	}
 	r->rotor_out_margin = ts.n_out ? margin : 0.0;
 	r->rotor_out_controllable = ok;
+	r->rotor_out_trimmed = trimmed;
+	r->rotor_out_worst = worst;
+}
+
+/* ---- the rotor-out requirement (rotor_out = required) ---------------------- */
+
+void eval_rotor_out(const struct eval_candidate *c, struct eval_result *r)
+{
+	int n = c->layout->n;
+	if (r->reason != EVAL_PASS || (r->rotor_out_trimmed == n && r->rotor_out_margin > 0))
+		return;
+	if (r->rotor_out_worst == 0)
+		reject(r, EVAL_ROTOR_OUT, "no single rotor failure could be analysed");
+	else
+		reject(r, EVAL_ROTOR_OUT, "rotor %d out: margin %.3g of the weight (3-D, yaw given up); %d of %d failures trimmed",
+		       r->rotor_out_worst, r->rotor_out_margin, r->rotor_out_trimmed, n);
 }
 
 void eval_run(const struct eval_candidate *c, const struct eval_limits *lim, struct eval_result *r)
@@ -392,7 +411,9 @@ void eval_run(const struct eval_candidate *c, const struct eval_limits *lim, str
 	if (r->reason != EVAL_PASS)
 		return;
 	eval_stage2(c, lim, r);
-	if (r->reason != EVAL_PASS || !lim->trims)
+	if (r->reason != EVAL_PASS || !eval_limits_stage3(lim))
 		return;
 	eval_stage3(c, r);
+	if (lim->rotor_out)
+		eval_rotor_out(c, r);
 }

@@ -62,7 +62,17 @@ struct eval_limits {
 	double max_tip_mach;           /* at full throttle */
 	bool current_limits;           /* motor, ESC and battery ratings at full throttle */
 	bool trims;                    /* run stage 3 on candidates that pass stage 2 */
+	bool rotor_out;                /* rotor_out = required: stage 3 runs on the stage-2
+					* survivors (trims or not), and a candidate passes only
+					* when every single failure is trimmed with a positive
+					* 3-D ACAI, yaw given up (rotor_out_margin > 0) */
 };
+
+/* Whether stage 3 runs: the trims asked for, or implied by rotor_out. */
+static inline bool eval_limits_stage3(const struct eval_limits *l)
+{
+	return l->trims || l->rotor_out;
+}
 
 void eval_limits_default(struct eval_limits *l);
 
@@ -96,6 +106,7 @@ enum eval_reason {
 	EVAL_HOVER_THROTTLE,
 	EVAL_FLIGHT_TIME,
 	EVAL_TRIM,             /* stage 3: the hover trim failed */
+	EVAL_ROTOR_OUT,        /* stage 3, with rotor_out: a single failure leaves it uncontrollable */
 	EVAL_ERROR,            /* a solver failed: the message says which */
 	EVAL_NREASONS
 };
@@ -121,16 +132,23 @@ struct eval_result {
 	double rotor_out_margin;       /* min over single failures of the 3-D ACAI (yaw given up)
 				  * over the weight; 0 for a failure that cannot be trimmed */
 	int rotor_out_controllable;    /* failures controllable with yaw (4-D ACAI > 0) */
+	int rotor_out_trimmed;         /* single failures trimmed (of the layout's rotors) */
+	int rotor_out_worst;           /* 1-based rotor whose failure sets the margin; 0: none */
 };
 
 /* The candidate as a design (what `point` takes back). */
 void eval_design(const struct eval_candidate *c, struct design *d);
 
 /* Stages in order; eval_run runs them until one rejects (stage 3 only when
- * lim->trims). */
+ * lim->trims or lim->rotor_out; with lim->rotor_out, eval_rotor_out after
+ * it). */
 void eval_stage1(const struct eval_candidate *c, const struct eval_limits *lim, struct eval_result *r);
 void eval_stage2(const struct eval_candidate *c, const struct eval_limits *lim, struct eval_result *r);
 void eval_stage3(const struct eval_candidate *c, struct eval_result *r);
+/* The rotor_out requirement on a stage-3 result that passed: rejects it
+ * (EVAL_ROTOR_OUT, naming the worst failure and its margin) unless every
+ * single failure is trimmed and rotor_out_margin > 0. */
+void eval_rotor_out(const struct eval_candidate *c, struct eval_result *r);
 void eval_run(const struct eval_candidate *c, const struct eval_limits *lim, struct eval_result *r);
 
 /* A design build on the shared table (what design_build makes, without a

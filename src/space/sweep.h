@@ -136,14 +136,17 @@ const struct eval_result *sweep_top_group(const struct sweep *w, enum sweep_obje
  * failure) of the first k entries of each planet's top list of the first
  * ranked objective (in enum order), on a design build of the shared table
  * (eval_build). After sweep_run (or the merge of shards); k is at most the
- * top lists' K; k 0 clears them. Candidates in parallel; the results do not
- * depend on threads. A scenario that fails to run gets the verdict "error"
- * and the message. */
+ * top lists' K; k 0 clears them. sweep_run_checks_pareto runs the same on
+ * every member of each planet's Pareto front (rank: the 1-based position in
+ * the front, in index order). Candidates and scenarios in parallel; the
+ * results do not depend on threads. A scenario that fails to run gets the
+ * verdict "error" and the message. */
 #define SWEEP_CHECK_MAX_SCENARIOS (FRAME_MAX_ROTORS + 3)
 struct sweep_check {
 	uint64_t index;                 /* the candidate */
 	size_t planet;                  /* index in the space's planets */
-	int rank;                       /* 1-based in the top list */
+	int rank;                       /* 1-based in the top list or the front */
+	int ns, np;                     /* cells in series, strings in parallel */
 	char scenario[40];
 	char verdict[48];
 	char detail[160];
@@ -151,8 +154,11 @@ struct sweep_check {
 	bool crashed;
 };
 enum rs_status sweep_run_checks(struct sweep *w, int k, int threads, struct rs_error *err);
+enum rs_status sweep_run_checks_pareto(struct sweep *w, int threads, struct rs_error *err);
 /* The checks run (count; the array lives in the sweep), and their objective. */
 size_t sweep_checks(const struct sweep *w, const struct sweep_check **checks, enum sweep_objective *objective);
+/* What the checks were run on: "pareto", or the objective's name. */
+const char *sweep_checks_source(const struct sweep *w);
 
 /* Shards: the state of the last sweep_run (its range, counters, top-K lists
  * and Pareto fronts; binary, for the same binary and space) and its merge.

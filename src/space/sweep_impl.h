@@ -36,6 +36,7 @@ struct sweep {
 	struct sweep_check *checks;     /* sweep_run_checks */
 	size_t nchecks;
 	enum sweep_objective check_obj;
+	bool check_pareto;              /* the checks are of the Pareto fronts */
 };
 
 /* A candidate's member in its vehicle group (altitude x planet). */

@@ -80,11 +80,9 @@ void sweep_write_checks_csv(const struct sweep *w, FILE *f)
 		const struct sweep_check *k = &w->checks[i];
 		struct eval_candidate c;
 		sweep_candidate(w, k->index, &c);
-		const struct eval_result *r = &w->rank[(size_t)w->check_obj * w->s.nplanet + k->planet]
-						   .group[(size_t)(k->rank - 1) * w->G + sweep_member_of(w, k->index)];
-		fprintf(f, "%s,%d,%llu,%llu,%s,%s,%s,%s,%s,%d,%d", sweep_objective_name(w->check_obj), k->rank,
+		fprintf(f, "%s,%d,%llu,%llu,%s,%s,%s,%s,%s,%d,%d", sweep_checks_source(w), k->rank,
 			(unsigned long long)k->index, (unsigned long long)(k->index / w->G), c.env->planet->id,
-			c.layout->id, c.motor->id, c.env->prop->id, c.battery->id, r->ns, r->np);
+			c.layout->id, c.motor->id, c.env->prop->id, c.battery->id, k->ns, k->np);
 		num(f, c.payload_kg);
 		fprintf(f, ",%s,%s", k->scenario, k->verdict);
 		num(f, k->altitude_loss_m);
@@ -212,9 +210,9 @@ bool sweep_write_summary_json(const struct sweep *w, FILE *f)
 				cJSON_AddItemToArray(arr, e);
 			}
 		}
-		if (w->nchecks) { /* the closed-loop checks of the top K */
+		if (w->nchecks) { /* the closed-loop checks of the top K or of the front */
 			cJSON *chk = cJSON_AddObjectToObject(pj, "checks");
-			cJSON_AddStringToObject(chk, "objective", sweep_objective_name(w->check_obj));
+			cJSON_AddStringToObject(chk, "objective", sweep_checks_source(w));
 			cJSON *arr = cJSON_AddArrayToObject(chk, "candidates"), *cand = NULL, *scn = NULL;
 			int last = 0;
 			for (size_t i = 0; i < w->nchecks; i++) {

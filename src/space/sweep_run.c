@@ -132,7 +132,7 @@ static void account(struct sweep *w, uint64_t index, const struct eval_result *r
 		if (w->s.objective[o])
 			sweep_rank_offer(w, &w->rank[(size_t)o * w->s.nplanet + planet], (enum sweep_objective)o, index,
 				   sweep_member_of(w, index), group);
-	if (!sweep_pareto_offer(&w->par[planet], index, r, w->s.lim.trims))
+	if (!sweep_pareto_offer(&w->par[planet], index, r, eval_limits_stage3(&w->s.lim)))
 		*ok = false;
 }
 
@@ -440,7 +440,7 @@ enum rs_status sweep_merge_state(struct sweep *w, const char *path, struct rs_er
 		ok = fread(pe, sizeof *pe, n, f) == n;
 		qsort(pe, ok ? n : 0, sizeof *pe, sweep_pareto_cmp);
 		for (size_t i = 0; ok && i < n; i++)
-			pok = sweep_pareto_offer(&w->par[p], pe[i].index, &pe[i].r, w->s.lim.trims) && pok;
+			pok = sweep_pareto_offer(&w->par[p], pe[i].index, &pe[i].r, eval_limits_stage3(&w->s.lim)) && pok;
 	}
 	if (!ok) {
 		st = rs_error_set(err, RS_EIO, path, 0, 0, "the shard state is truncated");

@@ -397,6 +397,19 @@ static enum rs_status parse_bool(const char *key, const char *v, bool *out, cons
 	return RS_OK;
 }
 
+/* rotor_out = required | no: whether every single rotor failure must leave
+ * the vehicle controllable (eval.h). */
+static enum rs_status parse_rotor_out(const char *v, bool *out, const char *file, int line, struct rs_error *err)
+{
+	if (!strcmp(v, "required"))
+		*out = true;
+	else if (!strcmp(v, "no"))
+		*out = false;
+	else
+		return rs_error_set(err, RS_EINVAL, file, line, 0, "rotor_out: expected required or no, got \"%s\"", v);
+	return RS_OK;
+}
+
 static enum rs_status parse_one(const char *key, const char *v, enum unit_kind kind, double lo, double hi,
 				double *out, const char *file, int line, struct rs_error *err)
 {
@@ -467,8 +480,10 @@ static enum rs_status space_entry(struct space_ctx *c, const char *section, cons
 			return parse_one(name, value, UNIT_NONE, 0, 5, &l->max_tip_mach, f, line, err);
 		if (!strcmp(name, "current_limits"))
 			return parse_bool(name, value, &l->current_limits, f, line, err);
+		if (!strcmp(name, "rotor_out"))
+			return parse_rotor_out(value, &l->rotor_out, f, line, err);
 		return rs_error_set(err, RS_EINVAL, f, line, 0,
-				    "[constraints]: unknown key '%s' (expected min_thrust_to_weight, max_hover_throttle, min_flight_time, max_auw, max_span, max_tip_mach, current_limits)",
+				    "[constraints]: unknown key '%s' (expected min_thrust_to_weight, max_hover_throttle, min_flight_time, max_auw, max_span, max_tip_mach, current_limits, rotor_out)",
 				    name);
 	}
 	if (strcmp(section, "objectives") == 0) {
