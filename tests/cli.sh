@@ -340,11 +340,34 @@ expect_fail "sweep bad filter" "bad.ini:2: props: unknown filter 'span'" sweep "
 printf '[space]\nbatteries = cells:20-30\n' > "$tmp/bad.ini"
 expect_fail "sweep empty selection" "bad.ini:2: batteries: the selection \"cells:20-30\" is empty" sweep "$tmp/bad.ini"
 expect_fail "sweep bad shard" "option --shard: expected I/N" sweep $S --shard 3/2
+expect_fail "sweep bad checks" "option --checks: expected a count 0..1000 or 'pareto', got \"front\"" sweep $S --checks front
+# rotor_out = required (with trims = no: the requirement runs the trims on the
+# stage-2 survivors): no quadcopter survives, every survivor has a positive
+# rotor-out margin, the rejected carry the reason rotor-out
+R=$tmp/ro.ini
+sed 's/^current_limits = yes/current_limits = yes\nrotor_out = required/; s/^trims = yes/trims = no/' "$S" > "$R"
+expect_ok "sweep rotor_out" "checks on earth (Pareto front, " sweep "$R" --out "$tmp/r1.csv" --threads 1 --checks pareto
+if awk -F, 'NR > 1 && $13 == "pass" { n++; if ($5 == "quad-x" || $14 != 3 || !($36 > 0)) bad++ }
+  NR > 1 && $15 == "rotor-out" { r++ } END { exit !(n > 0 && r > 0 && bad == 0) }' "$tmp/r1.csv" &&
+  grep -q '"rotor-out":[1-9]' "$tmp/r1-summary.json" && grep -q '^pareto,1,' "$tmp/r1-checks.csv"; then ok
+else bad "rotor_out = required: a quad or a non-positive margin passed, or no rejection"; fi
+# --checks pareto: the same bytes for 1 and 2 threads, and from 2 merged shards
+"$bin" sweep "$R" --out "$tmp/r2.csv" --threads 2 --checks pareto >/dev/null 2>&1
+if cmp -s "$tmp/r1.csv" "$tmp/r2.csv" && cmp -s "$tmp/r1-checks.csv" "$tmp/r2-checks.csv" &&
+  cmp -s "$tmp/r1-summary.json" "$tmp/r2-summary.json"; then ok; else bad "sweep --checks pareto: 1 and 2 threads differ"; fi
+"$bin" sweep "$R" --out "$tmp/rp1.csv" --shard 1/2 --threads 1 >/dev/null 2>&1 && "$bin" sweep "$R" --out "$tmp/rp2.csv" --shard 2/2 --threads 2 >/dev/null 2>&1 &&
+  "$bin" merge "$tmp/rp1.csv" "$tmp/rp2.csv" --out "$tmp/rm.csv" --space "$R" --checks pareto --threads 2 >/dev/null 2>"$tmp/stderr"
+if cmp -s "$tmp/rm-checks.csv" "$tmp/r1-checks.csv" && cmp -s "$tmp/rm-summary.json" "$tmp/r1-summary.json"; then ok
+else bad "merge --checks pareto differs from the whole sweep's: $(cat "$tmp/stderr")"; fi
+printf '[space]\nmotors = all\n\n[constraints]\nrotor_out = maybe\n' > "$tmp/bad.ini"
+expect_fail "sweep rotor_out maybe" "bad.ini:5: rotor_out: expected required or no, got \"maybe\"" sweep "$tmp/bad.ini"
 # select on a smaller database (the whole one takes minutes): every figure
 # of the first build comes back from point
 head -1 $M > "$tmp/sm.csv"; grep -E '^(kde2814xf-515|turnigy-4206-530kv|tmotor-mt4008-12|kde2814xf-775),' $M >> "$tmp/sm.csv"
 head -1 $P > "$tmp/sp.csv"; grep -E '^(apce_11x5.5|apcmr_12x4.5|apcmr_14x5.5),' $P >> "$tmp/sp.csv"
 expect_ok "select json" '"builds":[{"rank":1,"frame":' --motors "$tmp/sm.csv" --props "$tmp/sp.csv" select --payload 1kg --planet earth --json --top 3
+if grep -q '"checks":{"rank":1,"scenarios":\[{"scenario":"hover"' "$tmp/stdout" &&
+  grep -q '"scenario":"rotor-out:1"' "$tmp/stdout"; then ok; else bad "select --json: no checks of the best build"; fi
 sed 's/.*"builds":\[{//; s/}.*//' "$tmp/stdout" | tr ',' '\n' | tr -d '"' > "$tmp/b1"
 get() { grep "^$1:" "$tmp/b1" | cut -d: -f2; }
 "$bin" --motors "$tmp/sm.csv" --props "$tmp/sp.csv" point --frame "$(get frame)" --motor "$(get motor)" --prop "$(get prop)" --battery "$(get battery)" \
@@ -355,6 +378,15 @@ if awk -v a="$(get auw_kg)" -v b="$pauw" -v c="$(get flight_time_hover_min)" -v 
   'BEGIN { exit !(a == b && (c - d) / d < 5e-4 && (d - c) / d < 5e-4) }'; then ok
 else bad "select vs point: auw $(get auw_kg) vs $pauw, flight time $(get flight_time_hover_min) vs $pft"; fi
 expect_fail "select no payload" "select: --payload is required" select --planet earth
+# select's best build comes with its closed-loop checks; --rotor-out keeps
+# only builds with a positive rotor-out margin (no quadcopter)
+expect_ok "select rotor-out" "closed-loop checks of build 1" --motors "$tmp/sm.csv" --props "$tmp/sp.csv" select --payload 1kg --planet earth --top 3 --rotor-out
+if awk '$1 ~ /^[0-9]+$/ && NF >= 15 { n++; if ($2 == "quad-x" || $NF != "ok") bad++ } END { exit !(n > 0 && bad == 0) }' "$tmp/stdout" &&
+  grep -q '^hover  *holds position' "$tmp/stdout"; then ok; else bad "select --rotor-out: $(cat "$tmp/stdout")"; fi
+"$bin" --motors "$tmp/sm.csv" --props "$tmp/sp.csv" select --payload 1kg --planet earth --top 3 --rotor-out --json >"$tmp/ro.json" 2>"$tmp/stderr"
+if grep -q '"builds":\[{"rank":1' "$tmp/ro.json" && ! grep -q '"frame":"quad-x"' "$tmp/ro.json" &&
+  ! grep -q '"rotor_out_margin":0[,}]' "$tmp/ro.json" && ! grep -q '"rotor_out_margin":-' "$tmp/ro.json"; then ok
+else bad "select --rotor-out --json: a quad or a margin <= 0"; fi
 
 
 # --- validate stand and the accuracy band -------------------------------------

@@ -1,6 +1,7 @@
 /* test_sweep.c: the design-space sweep: enumeration, determinism over
  * threads, the shared-table evaluation against the BEMT point analysis,
- * Earth vs Titan hover power against momentum theory, space-file errors. */
+ * Earth vs Titan hover power against momentum theory, space-file errors,
+ * the rotor-out requirement, the closed-loop checks of the Pareto fronts. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -234,6 +235,7 @@ static void test_bad_space(void **state)
 		{"[constraints]\nmax_hover_throttle = 120%\n", ":2: max_hover_throttle: 120 is outside [0, 100]"},
 		{"[space]\ncells = 4, x\n", ":2: cells"},
 		{"[rank]\ntop = 3\n", ":2: unknown section [rank]"},
+		{"[constraints]\nrotor_out = maybe\n", ":2: rotor_out: expected required or no, got \"maybe\""},
 	};
 	char path[] = "/tmp/rs-space-XXXXXX";
 	int fd = mkstemp(path);
@@ -252,6 +254,95 @@ static void test_bad_space(void **state)
 	remove(path);
 }
 
+/* rotor_out = required, without trims = yes: stage 3 runs on every stage-2
+ * survivor, and a candidate passes exactly when it passed with the trims and
+ * every single failure is trimmed with a positive margin; no quadcopter
+ * does (one rotor out leaves the 3-D attainable set touching the hover
+ * point at best), and the survivors keep their stage-3 figures. */
+static void test_rotor_out_required(void **state)
+{
+	(void)state;
+	struct sweep_space s, t;
+	struct rs_error err;
+	small_space(&s, false);
+	small_space(&t, true);
+	s.lim.rotor_out = true;
+	assert_true(eval_limits_stage3(&s.lim));
+	struct sweep *w = sweep_create(&s, db, 2, &err);
+	assert_non_null(w);
+	int pass = 0, rejected = 0;
+	for (uint64_t i = 0; i < sweep_size(&s); i++) {
+		struct eval_candidate c;
+		struct eval_result with, without;
+		sweep_candidate(w, i, &c);
+		eval_run(&c, &s.lim, &with);
+		eval_run(&c, &t.lim, &without);
+		if (without.reason != EVAL_PASS) {
+			assert_int_equal(with.reason, without.reason);
+			continue;
+		}
+		assert_int_equal(with.stage, 3);
+		bool ok = without.rotor_out_trimmed == c.layout->n && without.rotor_out_margin > 0;
+		if (!ok) {
+			assert_int_equal(with.reason, EVAL_ROTOR_OUT);
+			assert_string_equal(eval_reason_code(with.reason), "rotor-out");
+			assert_non_null(strstr(with.msg, "out: margin "));
+			rejected++;
+			continue;
+		}
+		assert_int_equal(with.reason, EVAL_PASS);
+		assert_int_not_equal(c.layout->n, 4);
+		assert_true(with.rotor_out_margin > 0);
+		assert_int_equal(with.rotor_out_trimmed, c.layout->n);
+		assert_memory_equal(&with, &without, sizeof with);
+		pass++;
+	}
+	assert_true(pass > 0);
+	assert_true(rejected > 0);
+	sweep_free(w);
+	sweep_space_free(&s);
+	sweep_space_free(&t);
+}
+
+static char *checks_csv(const struct sweep_space *s, int threads, size_t *n, size_t *nchecks)
+{
+	struct rs_error err;
+	char *buf = NULL;
+	FILE *f = open_memstream(&buf, n);
+	struct sweep *w = sweep_create(s, db, threads, &err);
+	assert_non_null(w);
+	struct sweep_run_opts o = {.threads = threads};
+	assert_int_equal(sweep_run(w, &o, &err), RS_OK);
+	assert_int_equal(sweep_run_checks_pareto(w, threads, &err), RS_OK);
+	const struct sweep_check *ck;
+	*nchecks = sweep_checks(w, &ck, NULL);
+	assert_string_equal(sweep_checks_source(w), "pareto");
+	sweep_write_checks_csv(w, f);
+	fclose(f);
+	sweep_free(w);
+	return buf;
+}
+
+/* The checks of every member of the Pareto fronts: the same bytes for 1 and
+ * 2 threads, and every scenario of each member (hover first). */
+static void test_checks_pareto(void **state)
+{
+	(void)state;
+	struct sweep_space s;
+	small_space(&s, true);
+	size_t n1, n2, k1, k2;
+	char *a = checks_csv(&s, 1, &n1, &k1), *b = checks_csv(&s, 2, &n2, &k2);
+	assert_int_equal(n1, n2);
+	assert_memory_equal(a, b, n1);
+	assert_int_equal(k1, k2);
+	assert_true(k1 >= 6);
+	assert_non_null(strstr(a, "\npareto,1,"));
+	assert_non_null(strstr(a, ",hover,"));
+	assert_non_null(strstr(a, ",rotor-out:1,"));
+	free(a), free(b);
+	sweep_space_free(&s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -260,6 +351,8 @@ int main(void)
 		cmocka_unit_test(test_table_vs_point),
 		cmocka_unit_test(test_titan_hover_power),
 		cmocka_unit_test(test_bad_space),
+		cmocka_unit_test(test_rotor_out_required),
+		cmocka_unit_test(test_checks_pareto),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
