@@ -149,7 +149,7 @@ struct sweep_check {
 	int ns, np;                     /* cells in series, strings in parallel */
 	char scenario[40];
 	char verdict[48];
-	char detail[160];
+	char detail[320];               /* as scenario_result.detail */
 	double altitude_loss_m, max_tilt_deg, final_yaw_rate_dps, climb_rate_mps;
 	bool crashed;
 };

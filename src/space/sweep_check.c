@@ -86,11 +86,11 @@ static void fly_one(const struct check_job *j, int k, const struct design_build 
 	slot_init(j, o, j->sc[k].name);
 	if (scenario_run(b, &j->sc[k], NULL, &r, &err) != RS_OK) {
 		snprintf(o->verdict, sizeof o->verdict, "error");
-		snprintf(o->detail, sizeof o->detail, "%.150s", err.msg);
+		snprintf(o->detail, sizeof o->detail, "%.300s", err.msg);
 		return;
 	}
 	snprintf(o->verdict, sizeof o->verdict, "%s", r.verdict);
-	snprintf(o->detail, sizeof o->detail, "%.150s", r.detail);
+	snprintf(o->detail, sizeof o->detail, "%.300s", r.detail);
 	o->altitude_loss_m = r.m.altitude_loss_m;
 	o->max_tilt_deg = r.m.max_tilt_deg;
 	o->final_yaw_rate_dps = r.m.final_yaw_rate_dps;
