@@ -30,13 +30,13 @@ struct sweep {
 	size_t G;
 	struct ranking *rank;           /* [objective][planet] */
 	struct pareto *par;             /* [planet] */
+	bool check_pareto;              /* the checks (below) are of the Pareto fronts */
 	struct sweep_stats st;
 	uint64_t next;                  /* first index not yet written */
 	uint64_t begin, end;            /* the range of the last sweep_run */
 	struct sweep_check *checks;     /* sweep_run_checks */
 	size_t nchecks;
 	enum sweep_objective check_obj;
-	bool check_pareto;              /* the checks are of the Pareto fronts */
 };
 
 /* A candidate's member in its vehicle group (altitude x planet). */
