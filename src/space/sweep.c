@@ -133,7 +133,7 @@ struct sweep *sweep_create(const struct sweep_space *s, const struct rs_db *db, 
 			for (size_t q = 0; ok && q < s->nplanet; q++) {
 				size_t i = (size_t)k * w->G + a * s->nplanet + q;
 				/* stages 1-2 ask for static thrust only; stage 3 the rest */
-				ok = (s->lim.trims ? eval_env_init : eval_env_init_static)(
+				ok = (eval_limits_stage3(&s->lim) ? eval_env_init : eval_env_init_static)(
 					     &w->envs[i], p, src, s->planets[q], s->altitudes_m[a], NAN, &e) == RS_OK;
 				w->envp[i] = &w->envs[i];
 			}

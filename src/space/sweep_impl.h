@@ -30,6 +30,7 @@ struct sweep {
 	size_t G;
 	struct ranking *rank;           /* [objective][planet] */
 	struct pareto *par;             /* [planet] */
+	bool check_pareto;              /* the checks (below) are of the Pareto fronts */
 	struct sweep_stats st;
 	uint64_t next;                  /* first index not yet written */
 	uint64_t begin, end;            /* the range of the last sweep_run */
