@@ -104,7 +104,7 @@ static enum rs_status run_jobs(struct sweep *w, struct check_job *jobs, size_t n
 	long nl = (long)nj;
 	threads = threads > 0 ? threads : 1;
 	/* the trims and the dynamics need the full propeller tables */
-	uint64_t *idx = malloc((nj ? nj : 1) * sizeof *idx);
+	uint64_t *idx = calloc(nj ? nj : 1, sizeof *idx);
 	if (!idx)
 		return rs_error_set(err, RS_ENOMEM, NULL, 0, 0, "out of memory");
 	for (size_t j = 0; j < nj; j++)
