@@ -259,6 +259,15 @@ static void bench_cli(const char *bin)
 	double tf = timed_run(bin, full);
 	printf("sweep data/missions/sweep-full.ini (stages 1-2), 2 threads: %.1f s\n", tf);
 	record("sweep-full.ini, stages 1-2, 2 threads", tf, "s", "<= 60 s", 60, false);
+	/* the same space with the trims: tens of minutes, so only when asked */
+	const char *const trims[] = {"sweep", "data/missions/sweep-full-trims.ini", "--out", out, "--threads", "2",
+				     "--checks", "0", NULL};
+	double tt3 = getenv("RS_BENCH_TRIMS") ? timed_run(bin, trims) : (double)NAN;
+	if (isfinite(tt3))
+		printf("sweep data/missions/sweep-full-trims.ini, 2 threads: %.1f s\n", tt3);
+	else
+		printf("sweep data/missions/sweep-full-trims.ini: not run (RS_BENCH_TRIMS=1 make bench runs it)\n");
+	record("sweep-full-trims.ini (trims = yes), 2 threads", tt3, "s", "<= 600 s", 600, false);
 	const char *sfx[] = {"", "-top.csv", "-pareto.csv", "-summary.json", "-checks.csv"};
 	for (size_t i = 0; i < sizeof sfx / sizeof *sfx; i++) {
 		char path[128];
