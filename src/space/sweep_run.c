@@ -13,7 +13,7 @@
 #include "sweep_impl.h"
 
 #define CHUNK_TARGET 1024          /* candidates per chunk (whole groups) */
-#define CHUNKS_PER_THREAD 8        /* chunks per block and thread */
+#define CHUNKS_PER_THREAD 4        /* chunks per block and thread (a block's CSV text is held) */
 
 static double now_s(void)
 {
