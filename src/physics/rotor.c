@@ -418,6 +418,7 @@ struct joint_ctx {
 	const struct pack *pack;
 	double v_oc, avionics_w, throttle, v_axial;
 	double v;              /* the bus voltage at the last speed */
+	double last_omega;     /* that speed */
 	bool collapsed;        /* no bus voltage above 5 % of v_oc there */
 };
 
@@ -472,6 +473,7 @@ static double joint_balance(double omega, void *vctx)
 	if (c->collapsed)
 		v = 0.05 * c->v_oc;
 	c->v = v;
+	c->last_omega = omega;
 	struct speed_ctx sc = {c->r, c->atm, v, c->throttle, c->v_axial, 0, RS_OK};
 	struct prop_point pp;
 	return motor_torque(c->r, v, c->throttle, omega) - prop_torque(&sc, omega, &pp);
@@ -505,7 +507,7 @@ static bool joint_solve(const struct rotor *r, int n, const struct atmosphere *a
 			double v_oc, double avionics_w, double throttle, double v_axial, double omega_guess,
 			struct rotor_op *op, struct bus_op *bus, bool *collapse)
 {
-	struct joint_ctx c = {r, n, atm, pack, v_oc, avionics_w, throttle, v_axial, v_oc, false};
+	struct joint_ctx c = {r, n, atm, pack, v_oc, avionics_w, throttle, v_axial, v_oc, NAN, false};
 	*collapse = false;
 	double lo = ROTOR_RPM_MIN / RPM_PER_RAD_S, hi = r->motor->kv_rad_per_s_per_V * throttle * v_oc;
 	if (!(hi > lo) || !(throttle > 0))
@@ -525,13 +527,20 @@ static bool joint_solve(const struct rotor *r, int n, const struct atmosphere *a
 	double omega;
 	if (root_brent(joint_balance, &c, a, b, fa, fb, 1e-9, 1e-12, 200, &omega) != RS_OK)
 		return false;
-	joint_balance(omega, &c);
+	if (c.last_omega != omega) /* the bus at the root (Brent's last call is usually there) */
+		joint_balance(omega, &c);
 	double v = c.v;
 	fill_op(r, atm, v, throttle, omega, v_axial, op);
 	fill_bus(pack, v_oc, v, n * op->bus_current_a + avionics_w / v, bus);
 	if (op->motor_current_a <= 0)
 		return false; /* not driving: the gain below is the conduction branch's */
-	double gain = joint_gain(&c, omega, v);
+	/* Along the torque balance the supply current's slope lies between
+	 * N g - P_av/V^2 and the fixed-speed N dI/dV (the speed rises with V,
+	 * which lowers the current), so a small bound settles the gain. */
+	double di, bound;
+	drive_bus_current(r, v, throttle, omega, &di);
+	bound = pack->r_ohm * fmax(n * di, avionics_w / (v * v));
+	double gain = bound < 0.9 ? bound : joint_gain(&c, omega, v);
 	*collapse = c.collapsed || !(gain < 1.0);
 	return true;
 }
