@@ -8,6 +8,10 @@
 
 #include "alloc.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 const char *trimset_verdict_str(enum trimset_verdict v)
 {
 	switch (v) {
@@ -79,22 +83,42 @@ enum rs_status trimset_run(const struct design_build *b, struct trimset *out, st
 		return st;
 	const double *k = out->hover.trim.trimmed ? out->hover.trim.k_m : NULL;
 	double p_hover = out->hover.trim.trimmed ? out->hover.trim.electric_power_w : (double)NAN;
+	/* the cases after the hover are independent of each other: in
+	 * parallel, unless already inside a parallel region (a sweep's) */
 	static const char *const maxes[] = {"max-tilt", "max-climb", "max-speed"};
-	struct trimset_case *slots[] = {&out->max_tilt, &out->max_climb, &out->max_speed};
-	for (int i = 0; i < 3; i++)
-		if ((st = trim_case_parse(maxes[i], &c, NULL, NULL, err)) != RS_OK ||
-		    (st = trimset_case(b, &c, k, slots[i], err)) != RS_OK)
-			return st;
+	struct trimset_case *slots[3 + FRAME_MAX_ROTORS] = {&out->max_tilt, &out->max_climb, &out->max_speed};
+	struct rs_error errs[3 + FRAME_MAX_ROTORS];
+	enum rs_status sts[3 + FRAME_MAX_ROTORS];
 	out->n_out = b->veh.n;
-	for (int i = 0; i < b->veh.n; i++) {
+	int nj = 3 + b->veh.n;
+	for (int i = 0; i < b->veh.n; i++)
+		slots[3 + i] = &out->rotor_out[i];
+	bool par = false;
+#ifdef _OPENMP
+	par = !omp_in_parallel() && omp_get_max_threads() > 1;
+#endif
+#pragma omp parallel for schedule(dynamic, 1) if (par)
+	for (int j = 0; j < nj; j++) {
 		char name[32];
-		snprintf(name, sizeof name, "rotor-out:%d", i + 1);
-		if ((st = trim_case_parse(name, &c, NULL, NULL, err)) != RS_OK ||
-		    (st = trimset_case(b, &c, k, &out->rotor_out[i], err)) != RS_OK)
-			return st;
+		struct trim_case cj;
+		rs_error_clear(&errs[j]);
+		if (j < 3)
+			snprintf(name, sizeof name, "%s", maxes[j]);
+		else
+			snprintf(name, sizeof name, "rotor-out:%d", j - 2);
+		sts[j] = trim_case_parse(name, &cj, NULL, NULL, &errs[j]);
+		if (sts[j] == RS_OK)
+			sts[j] = trimset_case(b, &cj, k, slots[j], &errs[j]);
+	}
+	for (int j = 0; j < nj; j++) /* the first failure, in case order */
+		if (sts[j] != RS_OK) {
+			if (err)
+				*err = errs[j];
+			return sts[j];
+		}
+	for (int i = 0; i < b->veh.n; i++)
 		if (out->rotor_out[i].trim.trimmed)
 			out->rotor_out[i].power_increase = out->rotor_out[i].trim.electric_power_w / p_hover - 1;
-	}
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	out->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
 	return RS_OK;
