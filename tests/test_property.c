@@ -58,44 +58,76 @@ static void on_alarm(int sig)
 	_exit(2);
 }
 
-static void test_random_designs(void **state)
+#define N_PLANETS_MAX 4
+
+/* The shared tables: N_PROPS propellers spread over the database, on the
+ * first nq planets. */
+static void envs_init(struct eval_env env[][N_PLANETS_MAX], size_t nq)
 {
-	(void)state;
-	signal(SIGALRM, on_alarm);
-	alarm(WATCHDOG_S);
-	size_t nm, np, nb, npl, nl;
-	const struct motor *motors = rs_db_motors(db, &nm);
+	size_t np;
 	const struct prop *props = rs_db_props(db, &np);
-	const struct battery *bats = rs_db_batteries(db, &nb);
-	const struct planet *planets = rs_db_planets(db, &npl);
-	const struct frame_layout *layouts = rs_db_layouts(db, &nl);
-	static struct eval_env env[N_PROPS][4];
+	const struct planet *planets = rs_db_planets(db, &(size_t){0});
 	struct rs_error err;
 	for (int p = 0; p < N_PROPS; p++) {
 		const struct prop *pr = &props[(size_t)p * np / N_PROPS];
 		struct prop_model *src = prop_model_create(pr, "bemt", rs_db_airfoil_dir(db), &err);
 		assert_non_null(src);
-		for (size_t q = 0; q < npl && q < 4; q++)
+		for (size_t q = 0; q < nq; q++)
 			assert_int_equal(eval_env_init(&env[p][q], pr, src, &planets[q], 0, NAN, &err), RS_OK);
 		prop_model_free(src);
 	}
+}
+
+static void envs_free(struct eval_env env[][N_PLANETS_MAX], size_t nq)
+{
+	for (int p = 0; p < N_PROPS; p++)
+		for (size_t q = 0; q < nq; q++)
+			eval_env_free(&env[p][q]);
+}
+
+/* A random candidate (layout, motor, battery, cells, strings, payload) on a
+ * random table of env; *group is its one-member vehicle group, *planet the
+ * planet's index. */
+static void random_candidate(struct eval_env env[][N_PLANETS_MAX], size_t nq, const struct eval_env **group,
+			     struct eval_candidate *c, int *planet)
+{
+	size_t nm, nb, nl;
+	const struct motor *motors = rs_db_motors(db, &nm);
+	const struct battery *bats = rs_db_batteries(db, &nb);
+	const struct frame_layout *layouts = rs_db_layouts(db, &nl);
+	memset(c, 0, sizeof *c);
+	int p = (int)(next() % N_PROPS), q = (int)(next() % nq);
+	*group = &env[p][q];
+	c->layout = &layouts[next() % nl];
+	c->motor = &motors[next() % nm];
+	c->battery = &bats[next() % nb];
+	c->cells = (int)(next() % 13); /* 0: the battery's own */
+	c->parallel = 1 + (int)(next() % 3);
+	c->payload_kg = uniform(0, 5);
+	c->env = &env[p][q];
+	c->group = group;
+	c->ngroup = 1;
+	*planet = q;
+}
+
+static void test_random_designs(void **state)
+{
+	(void)state;
+	signal(SIGALRM, on_alarm);
+	alarm(WATCHDOG_S);
+	size_t npl;
+	rs_db_planets(db, &npl);
+	size_t nq = npl < N_PLANETS_MAX ? npl : N_PLANETS_MAX;
+	static struct eval_env env[N_PROPS][N_PLANETS_MAX];
+	envs_init(env, nq);
 	struct eval_limits lim;
 	eval_limits_default(&lim);
 	long counts[EVAL_NREASONS] = {0}, staged3 = 0;
 	for (long i = 0; i < N_DESIGNS; i++) {
 		struct eval_candidate c;
-		memset(&c, 0, sizeof c);
-		int p = (int)(next() % N_PROPS), q = (int)(next() % (npl < 4 ? npl : 4));
-		const struct eval_env *group[1] = {&env[p][q]};
-		c.layout = &layouts[next() % nl];
-		c.motor = &motors[next() % nm];
-		c.battery = &bats[next() % nb];
-		c.cells = (int)(next() % 13); /* 0: the battery's own */
-		c.parallel = 1 + (int)(next() % 3);
-		c.payload_kg = uniform(0, 5);
-		c.env = &env[p][q];
-		c.group = group;
-		c.ngroup = 1;
+		const struct eval_env *group[1];
+		int q;
+		random_candidate(env, nq, group, &c, &q);
 		struct eval_result r;
 		memset(&r, 0, sizeof r);
 		lim.trims = i % 25 == 0;
@@ -116,9 +148,7 @@ static void test_random_designs(void **state)
 		if (counts[k])
 			printf(" %s %ld", eval_reason_code((enum eval_reason)k), counts[k]);
 	printf("; stage 3 on %ld\n", staged3);
-	for (int p = 0; p < N_PROPS; p++)
-		for (size_t q = 0; q < npl && q < 4; q++)
-			eval_env_free(&env[p][q]);
+	envs_free(env, nq);
 }
 
 /* ---- stage 2 against independent references ------------------------------ */
@@ -221,23 +251,11 @@ static void compare_reference(const struct eval_candidate *c, const struct eval_
 static void test_flight_time_reference(void **state)
 {
 	(void)state;
-	size_t nm, np, nb, npl, nl;
-	const struct motor *motors = rs_db_motors(db, &nm);
-	const struct prop *props = rs_db_props(db, &np);
-	const struct battery *bats = rs_db_batteries(db, &nb);
-	const struct planet *planets = rs_db_planets(db, &npl);
-	const struct frame_layout *layouts = rs_db_layouts(db, &nl);
+	size_t npl;
+	rs_db_planets(db, &npl);
 	assert_true(npl >= 3);
-	static struct eval_env env[N_PROPS][3];
-	struct rs_error err;
-	for (int p = 0; p < N_PROPS; p++) {
-		const struct prop *pr = &props[(size_t)p * np / N_PROPS];
-		struct prop_model *src = prop_model_create(pr, "bemt", rs_db_airfoil_dir(db), &err);
-		assert_non_null(src);
-		for (size_t q = 0; q < 3; q++)
-			assert_int_equal(eval_env_init(&env[p][q], pr, src, &planets[q], 0, NAN, &err), RS_OK);
-		prop_model_free(src);
-	}
+	static struct eval_env env[N_PROPS][N_PLANETS_MAX];
+	envs_init(env, 3);
 	struct eval_limits lim;
 	eval_limits_default(&lim);
 	int compared[3] = {0, 0, 0};
@@ -245,18 +263,9 @@ static void test_flight_time_reference(void **state)
 	rng = 0x2545f4914f6cdd1dULL;
 	for (long i = 0; i < 200000 && (compared[0] + compared[1] + compared[2]) < 3 * REF_PER_PLANET; i++) {
 		struct eval_candidate c;
-		memset(&c, 0, sizeof c);
-		int p = (int)(next() % N_PROPS), q = (int)(next() % 3);
-		const struct eval_env *group[1] = {&env[p][q]};
-		c.layout = &layouts[next() % nl];
-		c.motor = &motors[next() % nm];
-		c.battery = &bats[next() % nb];
-		c.cells = (int)(next() % 13);
-		c.parallel = 1 + (int)(next() % 3);
-		c.payload_kg = uniform(0, 5);
-		c.env = &env[p][q];
-		c.group = group;
-		c.ngroup = 1;
+		const struct eval_env *group[1];
+		int q;
+		random_candidate(env, 3, group, &c, &q);
 		struct eval_result r;
 		eval_run(&c, &lim, &r);
 		if (r.reason != EVAL_PASS || compared[q] >= REF_PER_PLANET)
@@ -269,9 +278,7 @@ static void test_flight_time_reference(void **state)
 	       compared[0], compared[1], compared[2], worst[0], worst[1], worst[2]);
 	for (int k = 0; k < 3; k++)
 		assert_int_equal(compared[k], REF_PER_PLANET);
-	for (int p = 0; p < N_PROPS; p++)
-		for (size_t q = 0; q < 3; q++)
-			eval_env_free(&env[p][q]);
+	envs_free(env, 3);
 }
 
 int main(void)

@@ -90,6 +90,57 @@ static bool sweep_static(struct sweep *w, int threads)
 	return true;
 }
 
+/* Each prop flagged in need (every prop when NULL) at every altitude and
+ * planet: its blade-element model made once, tabulated into w->envs (full
+ * when stage 3 runs, else at zero inflow only), or with complete the
+ * zero-inflow tables tabulated over the inflow too. Props in parallel; the
+ * first failure reported. */
+static enum rs_status tabulate(struct sweep *w, const bool *need, bool complete, int threads, struct rs_error *err)
+{
+	const struct sweep_space *s = &w->s;
+	int failed = 0;
+	struct rs_error first;
+	rs_error_clear(&first);
+	long np = (long)s->nprop;
+	(void)threads;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
+	for (long k = 0; k < np; k++) {
+		if (need && !need[k])
+			continue;
+		struct rs_error e;
+		rs_error_clear(&e);
+		const struct prop *p = s->props[k];
+		struct prop_model *src = prop_model_create(p, "bemt", rs_db_airfoil_dir(w->db), &e);
+		bool ok = src != NULL;
+		for (size_t g = 0; ok && g < w->G; g++) {
+			size_t i = (size_t)k * w->G + g, a = g / s->nplanet, q = g % s->nplanet;
+			if (complete) {
+				ok = eval_env_complete(&w->envs[i], src, &e) == RS_OK;
+				continue;
+			}
+			/* stages 1-2 ask for static thrust only; stage 3 the rest */
+			ok = (eval_limits_stage3(&s->lim) ? eval_env_init : eval_env_init_static)(
+				     &w->envs[i], p, src, s->planets[q], s->altitudes_m[a], NAN, &e) == RS_OK;
+			w->envp[i] = &w->envs[i];
+		}
+		prop_model_free(src);
+		if (!ok) {
+#pragma omp critical
+			{
+				if (!failed) {
+					failed = 1;
+					first = e;
+				}
+			}
+		}
+	}
+	if (!failed)
+		return RS_OK;
+	if (err)
+		*err = first;
+	return first.status != RS_OK ? first.status : RS_ESOLVE;
+}
+
 struct sweep *sweep_create(const struct sweep_space *s, const struct rs_db *db, int threads,
 			   struct rs_error *err)
 {
@@ -115,42 +166,7 @@ struct sweep *sweep_create(const struct sweep_space *s, const struct rs_db *db, 
 			goto nomem;
 	}
 	w->st.size = sweep_size(s);
-	/* One blade-element model per prop, tabulated at every (altitude,
-	 * planet); props in parallel, the first failure reported. */
-	int failed = 0;
-	struct rs_error first;
-	rs_error_clear(&first);
-	long np = (long)s->nprop;
-	(void)threads;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
-	for (long k = 0; k < np; k++) {
-		struct rs_error e;
-		rs_error_clear(&e);
-		const struct prop *p = s->props[k];
-		struct prop_model *src = prop_model_create(p, "bemt", rs_db_airfoil_dir(db), &e);
-		bool ok = src != NULL;
-		for (size_t a = 0; ok && a < s->naltitude; a++)
-			for (size_t q = 0; ok && q < s->nplanet; q++) {
-				size_t i = (size_t)k * w->G + a * s->nplanet + q;
-				/* stages 1-2 ask for static thrust only; stage 3 the rest */
-				ok = (eval_limits_stage3(&s->lim) ? eval_env_init : eval_env_init_static)(
-					     &w->envs[i], p, src, s->planets[q], s->altitudes_m[a], NAN, &e) == RS_OK;
-				w->envp[i] = &w->envs[i];
-			}
-		prop_model_free(src);
-		if (!ok) {
-#pragma omp critical
-			{
-				if (!failed) {
-					failed = 1;
-					first = e;
-				}
-			}
-		}
-	}
-	if (failed) {
-		if (err)
-			*err = first;
+	if (tabulate(w, NULL, false, threads, err) != RS_OK) {
 		sweep_free(w);
 		return NULL;
 	}
@@ -174,39 +190,9 @@ enum rs_status sweep_complete(struct sweep *w, const uint64_t *index, size_t n, 
 		sweep_decode(s, index[k], &d);
 		need[d.prop] = !w->envs[d.prop * w->G].full;
 	}
-	int failed = 0;
-	struct rs_error first;
-	rs_error_clear(&first);
-	long np = (long)s->nprop;
-	(void)threads;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
-	for (long k = 0; k < np; k++) {
-		if (!need[k])
-			continue;
-		struct rs_error e;
-		rs_error_clear(&e);
-		struct prop_model *src = prop_model_create(s->props[k], "bemt", rs_db_airfoil_dir(w->db), &e);
-		bool ok = src != NULL;
-		for (size_t g = 0; ok && g < w->G; g++)
-			ok = eval_env_complete(&w->envs[(size_t)k * w->G + g], src, &e) == RS_OK;
-		prop_model_free(src);
-		if (!ok) {
-#pragma omp critical
-			{
-				if (!failed) {
-					failed = 1;
-					first = e;
-				}
-			}
-		}
-	}
+	enum rs_status st = tabulate(w, need, true, threads, err);
 	free(need);
-	if (failed) {
-		if (err)
-			*err = first;
-		return first.status != RS_OK ? first.status : RS_ESOLVE;
-	}
-	return RS_OK;
+	return st;
 }
 
 const struct sweep_stats *sweep_stats(const struct sweep *w)
