@@ -204,7 +204,7 @@ enum rs_status sweep_run_checks_pareto(struct sweep *w, int threads, struct rs_e
 	w->check_pareto = true;
 	size_t nj = 0;
 	for (size_t p = 0; p < w->s.nplanet; p++) {
-		qsort(w->par[p].e, w->par[p].n, sizeof *w->par[p].e, sweep_pareto_cmp);
+		sweep_pareto_sort(&w->par[p]);
 		nj += w->par[p].n;
 	}
 	if (nj == 0)

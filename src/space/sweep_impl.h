@@ -56,5 +56,7 @@ void sweep_rank_offer(struct sweep *w, struct ranking *rk, enum sweep_objective 
 		      const struct eval_result *group);
 bool sweep_pareto_offer(struct pareto *p, uint64_t index, const struct eval_result *r, bool margin);
 int sweep_pareto_cmp(const void *a, const void *b);
+/* A front into index order (an empty front may have no array). */
+void sweep_pareto_sort(struct pareto *p);
 
 #endif

@@ -116,7 +116,7 @@ void sweep_write_pareto_csv(const struct sweep *w, FILE *f)
 	sweep_csv_header(f);
 	for (size_t p = 0; p < w->s.nplanet; p++) {
 		struct pareto *par = &w->par[p];
-		qsort(par->e, par->n, sizeof *par->e, sweep_pareto_cmp);
+		sweep_pareto_sort(par);
 		for (size_t i = 0; i < par->n; i++)
 			sweep_csv_row(f, w, par->e[i].index, &par->e[i].r);
 	}
@@ -241,7 +241,7 @@ bool sweep_write_summary_json(const struct sweep *w, FILE *f)
 			}
 		}
 		cJSON *par = cJSON_AddArrayToObject(pj, "pareto");
-		qsort(w->par[p].e, w->par[p].n, sizeof *w->par[p].e, sweep_pareto_cmp);
+		sweep_pareto_sort(&w->par[p]);
 		for (size_t i = 0; i < w->par[p].n; i++)
 			cJSON_AddItemToArray(par, row_json(w, w->par[p].e[i].index, &w->par[p].e[i].r));
 		cJSON_AddItemToArray(pls, pj);

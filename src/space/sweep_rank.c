@@ -102,3 +102,9 @@ int sweep_pareto_cmp(const void *a, const void *b)
 	uint64_t x = ((const struct pareto_entry *)a)->index, y = ((const struct pareto_entry *)b)->index;
 	return x < y ? -1 : x > y;
 }
+
+void sweep_pareto_sort(struct pareto *p)
+{
+	if (p->n > 0)
+		qsort(p->e, p->n, sizeof *p->e, sweep_pareto_cmp);
+}

@@ -67,7 +67,8 @@ static bool ckpt_write(const struct sweep *w, FILE *f, uint64_t begin, uint64_t 
 	}
 	for (size_t i = 0; ok && i < w->s.nplanet; i++)
 		ok = fwrite(&w->par[i].n, sizeof w->par[i].n, 1, f) == 1 &&
-		     fwrite(w->par[i].e, sizeof *w->par[i].e, w->par[i].n, f) == w->par[i].n;
+		     (w->par[i].n == 0 || /* an empty front may have no array */
+		      fwrite(w->par[i].e, sizeof *w->par[i].e, w->par[i].n, f) == w->par[i].n);
 	return ok;
 }
 
@@ -102,7 +103,7 @@ static enum rs_status ckpt_load(struct sweep *w, const char *path, uint64_t begi
 			if (ok)
 				w->par[i].e = e, w->par[i].cap = n;
 		}
-		ok = ok && fread(w->par[i].e, sizeof *w->par[i].e, n, f) == n;
+		ok = ok && (n == 0 || fread(w->par[i].e, sizeof *w->par[i].e, n, f) == n);
 		w->par[i].n = ok ? n : 0;
 	}
 	if (!ok) {
